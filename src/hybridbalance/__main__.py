@@ -1,0 +1,5 @@
+"""``python -m hybridbalance`` entry point."""
+
+from hybridbalance.cli import main
+
+raise SystemExit(main())

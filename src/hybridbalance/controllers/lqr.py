@@ -1,0 +1,66 @@
+"""LQR controller, Sect. 3.2 (Eqs. 35-37)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import control
+import numpy as np
+
+from hybridbalance.controllers.base import StepInfo, saturate
+from hybridbalance.model import ModelOptions, Parameters, linearise
+
+__all__ = ["LQRSettings", "LQRController", "lqr_gain"]
+
+
+@dataclass(frozen=True)
+class LQRSettings:
+    """LQR weights, Eq. 36."""
+
+    Q: tuple[float, float, float, float] = (20.0, 200.0, 20.0, 50.0)
+    """Diagonal of Q_L, state order (y, theta, ydot, thetadot)."""
+    R: float = 1.0
+    """Input weight R_L (single-wheel torque)."""
+
+
+def lqr_gain(p: Parameters, settings: LQRSettings = LQRSettings(), options: ModelOptions = ModelOptions()) -> np.ndarray:
+    """Gain ``K`` (1x4) of Eq. 37 from the continuous algebraic Riccati equation.
+
+    Uses :func:`control.lqr` on the analytic linearisation :func:`hybridbalance.model.linearise`.
+    """
+    A, B = linearise(p, options)
+    K, _, _ = control.lqr(A, B, np.diag(settings.Q), np.atleast_2d(settings.R))
+    return np.asarray(K, dtype=float).reshape(1, 4)
+
+
+@dataclass
+class LQRController:
+    """``u = sat(-K (x - x_ref))`` (Eq. 37) with the input bound ``u_max``."""
+
+    params: Parameters
+    u_max: float
+    settings: LQRSettings = field(default_factory=LQRSettings)
+    options: ModelOptions = field(default_factory=ModelOptions)
+    x_ref: np.ndarray = field(default_factory=lambda: np.zeros(4))
+    name: str = "lqr"
+
+    def __post_init__(self) -> None:
+        self.K = lqr_gain(self.params, self.settings, self.options)
+        self._k = self.K.ravel().tolist()
+        self._steps = 0
+
+    def reset(self) -> None:
+        self._steps = 0
+
+    def control_law(self, x) -> float:
+        """Unsaturated LQR input."""
+        e = [x[i] - self.x_ref[i] for i in range(4)]
+        return -sum(k * ei for k, ei in zip(self._k, e))
+
+    def make_step(self, t: float, x: np.ndarray) -> tuple[float, StepInfo]:
+        self._steps += 1
+        return saturate(self.control_law(x), self.u_max), StepInfo(mode="lqr")
+
+    def statistics(self) -> dict[str, Any]:
+        return {"lqr_steps": self._steps}

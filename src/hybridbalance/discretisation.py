@@ -1,0 +1,72 @@
+"""One-step integration schemes: classical RK4 and Hermite-Simpson (Eq. 46).
+
+Erratum E2 (Eq. 46): the paper prints the Hermite-Simpson midpoint as
+``x_m = (x_k + x_{k+1})/2 + dt/8 [f(x_{k+1}) - f(x_k)]``. The midpoint of the cubic
+Hermite interpolant through ``(x_k, f_k)`` and ``(x_{k+1}, f_{k+1})`` is
+``(x_k + x_{k+1})/2 + dt/8 [f_k - f_{k+1}]``; with the printed sign the scheme is
+only first-order accurate. The correct form is implemented here and in the NMPC
+transcription; ``tests/test_discretisation.py`` shows the fourth-order convergence.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+from scipy.optimize import fsolve
+
+__all__ = ["rk4_step", "hermite_simpson_midpoint", "hermite_simpson_residual", "hermite_simpson_step"]
+
+Vector = np.ndarray
+RHS = Callable[[Vector, float], Vector]
+
+
+def rk4_step(f: RHS, x: Vector, u: float, dt: float) -> Vector:
+    """Classical fourth-order Runge-Kutta step of ``xdot = f(x, u)`` with ``u`` held."""
+    k1 = f(x, u)
+    k2 = f(x + 0.5 * dt * k1, u)
+    k3 = f(x + 0.5 * dt * k2, u)
+    k4 = f(x + dt * k3, u)
+    return x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+
+
+def hermite_simpson_midpoint(x, x_next, f_k, f_next, dt):
+    """Midpoint state of Eq. 46 (corrected sign, erratum E2)."""
+    return 0.5 * (x + x_next) + (dt / 8.0) * (f_k - f_next)
+
+
+def hermite_simpson_residual(f: RHS, x, u, u_next, x_next, dt):
+    """Defect of the Hermite-Simpson collocation constraint (zero on a valid step).
+
+    Works with NumPy arrays and CasADi symbols alike (only arithmetic and ``f``).
+    """
+    f_k = f(x, u)
+    f_next = f(x_next, u_next)
+    u_mid = 0.5 * (u + u_next)
+    x_mid = hermite_simpson_midpoint(x, x_next, f_k, f_next, dt)
+    return x_next - x - (dt / 6.0) * (f_k + 4.0 * f(x_mid, u_mid) + f_next)
+
+
+def hermite_simpson_step(f: RHS, x: Vector, u: float, u_next: float, dt: float, *, xtol: float = 1e-13) -> Vector:
+    """Solve the implicit Hermite-Simpson step of Eq. 46 for ``x_{k+1}``.
+
+    Parameters
+    ----------
+    f : callable ``f(x, u) -> xdot`` on NumPy arrays
+    x : state at the start of the interval
+    u, u_next : inputs at both ends; the midpoint input is ``(u + u_next)/2``
+    dt : interval length
+
+    Returns
+    -------
+    ndarray
+        ``x_{k+1}``; raises ``RuntimeError`` if the nonlinear solve does not converge.
+    """
+    x = np.asarray(x, dtype=float)
+    guess = rk4_step(f, x, 0.5 * (u + u_next), dt)
+    sol, info, ier, msg = fsolve(
+        lambda xn: hermite_simpson_residual(f, x, u, u_next, xn, dt), guess, xtol=xtol, full_output=True
+    )
+    if ier != 1:
+        raise RuntimeError(f"Hermite-Simpson step did not converge: {msg}")
+    return sol
