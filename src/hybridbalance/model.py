@@ -33,7 +33,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass, fields, replace
-from typing import Any, Callable, Mapping
+from typing import Callable
 
 import numpy as np
 
@@ -89,15 +89,6 @@ class Parameters:
     def m_p(self) -> float:
         """Equivalent upper-pendulum body mass, Eq. 1: ``m_b + m_h`` (kg)."""
         return self.m_b + self.m_h
-
-    @classmethod
-    def from_mapping(cls, mapping: Mapping[str, Any], where: str = "parameters") -> "Parameters":
-        """Build from a config mapping, rejecting unknown keys by name."""
-        known = {f.name for f in fields(cls)}
-        unknown = sorted(set(mapping) - known)
-        if unknown:
-            raise KeyError(f"{where}: unknown key(s) {unknown}; expected a subset of {sorted(known)}")
-        return cls(**{k: float(v) for k, v in mapping.items()})
 
     def scaled(self, *, mass_factor: float = 1.0, length_factor: float = 1.0) -> "Parameters":
         """Parameters with ``m_p`` scaled by ``mass_factor`` and ``L`` by ``length_factor``.

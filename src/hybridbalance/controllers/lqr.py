@@ -64,3 +64,11 @@ class LQRController:
 
     def statistics(self) -> dict[str, Any]:
         return {"lqr_steps": self._steps}
+
+
+def build(params: Parameters, u_max: float, sample_time: float, cfg, options: ModelOptions = ModelOptions()) -> LQRController:
+    """Factory used by :func:`hybridbalance.controllers.make_controller` (reads ``cfg['lqr']``)."""
+    from hybridbalance.config import settings_from_mapping
+
+    settings = settings_from_mapping(LQRSettings, cfg.get("lqr", {}), "lqr")
+    return LQRController(params, u_max, settings, options)

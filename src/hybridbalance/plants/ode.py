@@ -77,3 +77,8 @@ class ODEPlant:
 
     def statistics(self) -> dict[str, Any]:
         return {"plant": self.name, "rk4_substeps": self._substeps}
+
+
+def build(params: Parameters, options: ModelOptions, cfg) -> ODEPlant:
+    """Factory used by :func:`hybridbalance.plants.make_plant` (reads ``cfg['simulation']['max_substep']``)."""
+    return ODEPlant(params, options, float(cfg.get("simulation", {}).get("max_substep", 1e-3)))
