@@ -3,8 +3,8 @@
 Erratum E2 (Eq. 46): the paper prints the Hermite-Simpson midpoint as
 ``x_m = (x_k + x_{k+1})/2 + dt/8 [f(x_{k+1}) - f(x_k)]``. The midpoint of the cubic
 Hermite interpolant through ``(x_k, f_k)`` and ``(x_{k+1}, f_{k+1})`` is
-``(x_k + x_{k+1})/2 + dt/8 [f_k - f_{k+1}]``; with the printed sign the scheme is
-only first-order accurate. The correct form is implemented here and in the NMPC
+``(x_k + x_{k+1})/2 + dt/8 [f_k - f_{k+1}]``; with the printed sign the midpoint errs
+by ``dt/4 (f_{k+1} - f_k) = O(dt^2)`` and the scheme drops from fourth to second order. The correct form is implemented here and in the NMPC
 transcription; ``tests/test_discretisation.py`` shows the fourth-order convergence.
 """
 
@@ -67,6 +67,9 @@ def hermite_simpson_step(f: RHS, x: Vector, u: float, u_next: float, dt: float, 
     sol, info, ier, msg = fsolve(
         lambda xn: hermite_simpson_residual(f, x, u, u_next, xn, dt), guess, xtol=xtol, full_output=True
     )
-    if ier != 1:
-        raise RuntimeError(f"Hermite-Simpson step did not converge: {msg}")
+    # fsolve reports "not making good progress" (ier 4/5) once the iterate sits at rounding
+    # level, before its relative step test xtol is met; judge convergence by the defect itself
+    defect = np.max(np.abs(info["fvec"]))
+    if ier != 1 and not defect <= 1e3 * np.finfo(float).eps * (1.0 + np.max(np.abs(sol))):
+        raise RuntimeError(f"Hermite-Simpson step did not converge (defect {defect:.3g}): {msg}")
     return sol

@@ -1,0 +1,448 @@
+"""NMPC controller, Sect. 3.3 (Eqs. 38-40) with Hermite-Simpson transcription (Sect. 4.2.1, Eq. 46).
+
+At every sample the controller solves the nonlinear programme
+
+.. math::
+
+    \\min_{x_0..x_N,\\,u_0..u_N} \\sum_{i=0}^{N_p-1} x_i^T Q_n x_i + R_n u_i^2
+    \\;[+\\; w_T\\, x_N^T Q_n x_N]
+
+subject to ``x_0 = x(t_k)`` (measured state), the Hermite-Simpson defect
+``hermite_simpson_residual(f, x_i, u_i, u_{i+1}, x_{i+1}, dt) = 0`` for
+``i = 0..N_p-1`` (Eq. 46 with the corrected midpoint sign, erratum E2, and
+``u_m = (u_i + u_{i+1})/2``), and ``|u_i| <= u_max`` (Eq. 40). Only ``u_0`` is
+applied (receding horizon). ``f`` is :func:`hybridbalance.model.casadi_dynamics`,
+the same dynamics the plant integrates.
+
+Choices the paper leaves open (all in :class:`NMPCSettings`):
+
+* **No terminal term** by default, exactly as Eq. 38 is printed (``terminal_weight=0``).
+  ``u_N`` (needed by the last Hermite-Simpson interval) is bounded but not weighted.
+* **Input interpolation.** The prediction model interpolates ``u`` linearly inside an
+  interval (``u_m = (u_k + u_{k+1})/2``, the paper's form, default), whereas the plant
+  holds ``u_0`` constant over the sample (zero-order hold). This model-plant mismatch is
+  inherent in the paper's transcription. ``input_interpolation="zoh"`` instead uses
+  ``u_k`` at both ends and the midpoint of interval ``k`` (piecewise-constant input,
+  matching the plant; *not* the paper's form).
+* **Warm start and pauses.** After a solve the plan (primal and, for IPOPT, dual) is
+  shifted by one sample and used as the next initial guess. If the next call does not
+  come exactly one sample later (first call, or the hybrid controller handed over to LQR
+  in between) the stored plan is stale: the guess is rebuilt from a saturated-LQR
+  rollout of the prediction model from the current state, with zero multipliers.
+* **Failures** (solver status not successful, non-finite result, or an exception inside
+  CasADi) are outcomes: the controller applies the next input of the previous plan
+  (``fallback="shifted_plan"``, valid only if that plan is fresh), else the saturated
+  LQR law ``sat(-K x)`` (:func:`hybridbalance.controllers.lqr.lqr_gain`), and counts it.
+
+Solver configurations (see ``benchmarks/nmpc_speed.py``): ``"ipopt"`` (interior point),
+``"fatrop"`` (structure-exploiting interior point), ``"sqpmethod"`` (SQP with a QP solver
+``qpsol``) and ``"rti"`` (real-time iteration: one SQP iteration per sample from the
+shifted plan).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field, fields
+from typing import Any, Mapping
+
+import numpy as np
+
+from hybridbalance.controllers.base import StepInfo, saturate
+from hybridbalance.controllers.lqr import LQRSettings, lqr_gain
+from hybridbalance.discretisation import hermite_simpson_residual, rk4_step
+from hybridbalance.model import ModelOptions, Parameters, casadi_dynamics, dynamics
+
+__all__ = ["NMPCSettings", "NMPCController", "build", "SOLVERS", "FALLBACKS"]
+
+SOLVERS = ("ipopt", "fatrop", "sqpmethod", "rti")
+FALLBACKS = ("shifted_plan", "lqr")
+_IPOPT_OK = {"Solve_Succeeded", "Solved_To_Acceptable_Level"}
+
+
+@dataclass(frozen=True)
+class NMPCSettings:
+    """Settings of the NMPC problem (Eqs. 38-40) and of its numerical solution."""
+
+    Q: tuple[float, float, float, float] = (500.0, 1000.0, 50.0, 300.0)
+    """Diagonal of Q_n, Eq. 39, state order (y, theta, ydot, thetadot); units 1/m^2, 1/rad^2, s^2/m^2, s^2/rad^2."""
+    R: float = 0.1
+    """Input weight R_n, Eq. 39 (1/(N m)^2)."""
+    horizon: int = 50
+    """Prediction horizon N_p (intervals of one sample each). Not given by the paper; chosen
+    with :mod:`hybridbalance.studies.horizon` (recovery from 45 deg, 0.02 s sample, 80 N m):
+    see that module's docstring for the numbers behind the choice."""
+    terminal_weight: float = 0.0
+    """Factor ``w_T`` of an optional terminal cost ``w_T x_N^T Q_n x_N`` (dimensionless).
+    0 is the paper's Eq. 38, which has no terminal term."""
+    input_interpolation: str = "linear"
+    """'linear': ``u_m = (u_k+u_{k+1})/2`` (paper, Sect. 4.2.1); 'zoh': piecewise-constant
+    input ``u_k`` over interval k (matches the plant's zero-order hold; not the paper's form)."""
+    solver: str = "ipopt"
+    """NLP solver, one of :data:`SOLVERS`."""
+    qpsol: str = "qrqp"
+    """QP solver for 'sqpmethod' and 'rti' (e.g. 'qrqp', 'osqp', 'qpoases', 'hpipm')."""
+    expand: bool = True
+    """Expand the MX graph to SX before solving (faster function evaluations; CasADi's
+    default is False)."""
+    jit: bool = False
+    """Just-in-time compile the NLP functions to C with the system compiler (``gcc -O2``);
+    compile cost ~seconds at construction, cached per problem in this process."""
+    warm_start: bool = True
+    """Initialise each solve with the plan of the previous one shifted by one sample."""
+    warm_start_dual: bool = True
+    """Also shift the multipliers and tell IPOPT to use them (``warm_start_init_point``)."""
+    max_iter: int = 100
+    """Iteration limit of the NLP solver (1 for 'rti' regardless)."""
+    tol: float = 1e-8
+    """Convergence tolerance of the NLP solver (IPOPT ``tol``; SQP ``tol_pr``/``tol_du``)."""
+    linear_solver: str = "mumps"
+    """IPOPT linear solver (MUMPS ships with CasADi)."""
+    solver_options: Mapping[str, Any] = field(default_factory=dict)
+    """Extra options merged last into the nlpsol options (plugin options go under the
+    plugin's name, e.g. ``{"ipopt": {"mu_strategy": "adaptive"}}``)."""
+    fallback: str = "shifted_plan"
+    """On a failed solve: 'shifted_plan' (next input of the previous plan if fresh, else LQR)
+    or 'lqr' (always the saturated LQR law)."""
+    fallback_lqr: LQRSettings = field(default_factory=LQRSettings)
+    """Weights of the LQR fallback gain (Eq. 36)."""
+
+    def __post_init__(self) -> None:
+        if self.solver not in SOLVERS:
+            raise ValueError(f"nmpc.solver must be one of {SOLVERS}, got {self.solver!r}")
+        if self.fallback not in FALLBACKS:
+            raise ValueError(f"nmpc.fallback must be one of {FALLBACKS}, got {self.fallback!r}")
+        if self.input_interpolation not in ("linear", "zoh"):
+            raise ValueError(f"nmpc.input_interpolation must be 'linear' or 'zoh', got {self.input_interpolation!r}")
+        if int(self.horizon) != self.horizon or self.horizon < 1:
+            raise ValueError(f"nmpc.horizon must be a positive integer, got {self.horizon!r}")
+        if len(self.Q) != 4 or min(self.Q) < 0 or self.R <= 0 or self.terminal_weight < 0:
+            raise ValueError("nmpc: need Q (4 values >= 0), R > 0, terminal_weight >= 0")
+        if self.max_iter < 1 or self.tol <= 0:
+            raise ValueError("nmpc: need max_iter >= 1 and tol > 0")
+
+    @classmethod
+    def from_mapping(cls, mapping: Mapping[str, Any]) -> "NMPCSettings":
+        """Build from ``cfg['nmpc']``, rejecting unknown keys by name."""
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(mapping) - known)
+        if unknown:
+            raise KeyError(f"nmpc: unknown key(s) {unknown}; expected a subset of {sorted(known)}")
+        kw = dict(mapping)
+        if "Q" in kw:
+            kw["Q"] = tuple(float(q) for q in kw["Q"])
+        if "fallback_lqr" in kw and isinstance(kw["fallback_lqr"], Mapping):
+            fl = dict(kw["fallback_lqr"])
+            if "Q" in fl:
+                fl["Q"] = tuple(float(q) for q in fl["Q"])
+            kw["fallback_lqr"] = LQRSettings(**fl)
+        return cls(**kw)
+
+
+class _Transcription:
+    """The NLP of Eqs. 38-40 (problem) and its solver object, built once per problem.
+
+    Decision vector, stage-wise: ``w = [x_0, u_0, x_1, u_1, ..., x_N, u_N]`` ('linear')
+    or ``[x_0, u_0, ..., x_{N-1}, u_{N-1}, x_N]`` ('zoh'); constraints
+    ``g = [x_0 - p, d_0, ..., d_{N-1}]`` with ``d_i`` the Hermite-Simpson defects and
+    ``p`` the measured state.
+    """
+
+    def __init__(self, params: Parameters, u_max: float, dt: float, s: NMPCSettings, options: ModelOptions):
+        import casadi as ca
+
+        self.N = N = int(s.horizon)
+        self.nu_nodes = N + 1 if s.input_interpolation == "linear" else N
+        f = casadi_dynamics(params, options)
+        # MX symbols calling the SX dynamics: what a user of Opti/nlpsol typically writes;
+        # ``expand`` then decides whether the graph is flattened to SX.
+        X = [ca.MX.sym(f"x{i}", 4) for i in range(N + 1)]
+        U = [ca.MX.sym(f"u{i}") for i in range(self.nu_nodes)]
+        P = ca.MX.sym("p", 4)
+        w, self.x_index, self.u_index = [], [], []
+        pos = 0
+        for i in range(N + 1):
+            w.append(X[i]); self.x_index.append(list(range(pos, pos + 4))); pos += 4
+            if i < self.nu_nodes:
+                w.append(U[i]); self.u_index.append(pos); pos += 1
+        self.nw = pos
+        Qd = ca.DM(list(s.Q))
+        J = 0
+        for i in range(N):
+            J = J + ca.dot(Qd * X[i], X[i]) + s.R * U[i] ** 2
+        if s.terminal_weight > 0:
+            J = J + s.terminal_weight * ca.dot(Qd * X[N], X[N])
+        fx = lambda x, u: f(x, u)  # noqa: E731
+        g = [X[0] - P]
+        for i in range(N):
+            u_next = U[i + 1] if s.input_interpolation == "linear" else U[i]
+            g.append(hermite_simpson_residual(fx, X[i], U[i], u_next, X[i + 1], dt))
+        self.ng = 4 * (N + 1)
+        nlp = {"x": ca.vertcat(*w), "p": P, "f": J, "g": ca.vertcat(*g)}
+        self.lbw = -np.inf * np.ones(self.nw)
+        self.ubw = np.inf * np.ones(self.nw)
+        self.lbw[self.u_index] = -u_max
+        self.ubw[self.u_index] = u_max
+        self.lbg = np.zeros(self.ng)
+        self.ubg = np.zeros(self.ng)
+        self.solver_name = s.solver
+        plugin, opts = self._plugin_and_options(s)
+        self.solver = ca.nlpsol("nmpc", plugin, nlp, opts)
+        self.plugin = plugin
+
+    def _plugin_and_options(self, s: NMPCSettings):
+        opts: dict[str, Any] = {"expand": bool(s.expand), "print_time": False}
+        if s.jit:
+            opts.update({"jit": True, "compiler": "shell",
+                         "jit_options": {"compiler": "gcc", "flags": ["-O2"], "verbose": False}})
+        if s.solver == "ipopt":
+            plugin = "ipopt"
+            ip = {"print_level": 0, "sb": "yes", "max_iter": int(s.max_iter), "tol": s.tol,
+                  "linear_solver": s.linear_solver}
+            if s.warm_start and s.warm_start_dual:
+                ip.update({"warm_start_init_point": "yes", "warm_start_bound_push": 1e-6,
+                           "warm_start_mult_bound_push": 1e-6, "mu_init": 1e-3})
+            opts["ipopt"] = ip
+        elif s.solver == "fatrop":
+            plugin = "fatrop"
+            opts.update({"structure_detection": "auto", "print_level": 0,
+                         "fatrop": {"print_level": 0, "max_iter": int(s.max_iter), "tol": s.tol}})
+        else:
+            plugin = "sqpmethod"
+            rti = s.solver == "rti"
+            opts.update({"qpsol": s.qpsol, "print_header": False, "print_iteration": False,
+                         "print_status": False, "max_iter": 1 if rti else int(s.max_iter),
+                         "tol_pr": s.tol, "tol_du": s.tol, "error_on_fail": False,
+                         "hessian_approximation": "exact"})
+            qo: dict[str, Any] = {"error_on_fail": False}
+            if s.qpsol == "qrqp":
+                qo.update({"print_iter": False, "print_header": False})
+            elif s.qpsol == "qpoases":
+                qo.update({"printLevel": "none"})
+            elif s.qpsol == "osqp":
+                qo.update({"osqp": {"verbose": False}})
+            opts["qpsol_options"] = qo
+            if rti:
+                opts["min_iter"] = 1
+        opts = _merge(opts, dict(s.solver_options))
+        return plugin, opts
+
+
+def _merge(a: dict, b: Mapping) -> dict:
+    out = dict(a)
+    for k, v in b.items():
+        out[k] = _merge(out[k], v) if isinstance(v, Mapping) and isinstance(out.get(k), dict) else v
+    return out
+
+
+_CACHE: dict[tuple, _Transcription] = {}
+
+
+def _transcription(params, u_max, dt, settings, options) -> _Transcription:
+    """Build (or reuse) the solver; JIT compilation makes rebuilding per run costly."""
+    key = (params, float(u_max), float(dt), repr(settings), options)
+    if key not in _CACHE:
+        _CACHE[key] = _Transcription(params, u_max, dt, settings, options)
+    return _CACHE[key]
+
+
+class NMPCController:
+    """Receding-horizon NMPC (Sect. 3.3) implementing the controller interface.
+
+    Parameters
+    ----------
+    params : Parameters
+        Model parameters of the prediction model (may differ from the plant's).
+    u_max : float
+        Single-wheel torque bound (N m), Eq. 40.
+    sample_time : float
+        Control period = Hermite-Simpson interval length ``dt`` (s).
+    settings : NMPCSettings
+    options : ModelOptions
+
+    Notes
+    -----
+    ``statistics()`` returns ``solve_count`` (calls that solved an NLP), ``failures``,
+    ``fallbacks``, ``fallback_lqr``/``fallback_plan``, ``cold_starts``, ``exceptions``,
+    ``iterations_total`` and solve-time statistics (s).
+    """
+
+    name = "nmpc"
+
+    def __init__(self, params: Parameters, u_max: float, sample_time: float,
+                 settings: NMPCSettings | None = None, options: ModelOptions = ModelOptions()):
+        if not (u_max > 0 and sample_time > 0):
+            raise ValueError(f"need u_max > 0 and sample_time > 0, got {u_max}, {sample_time}")
+        self.params = params
+        self.u_max = float(u_max)
+        self.sample_time = float(sample_time)
+        self.settings = settings or NMPCSettings()
+        self.options = options
+        self.problem = _transcription(params, self.u_max, self.sample_time, self.settings, options)
+        self.K = lqr_gain(params, self.settings.fallback_lqr, options)
+        self._f_np = lambda x, u: dynamics(x, u, params, 0.0, options)  # noqa: E731
+        self.reset()
+
+    # ------------------------------------------------------------------ life cycle
+    def reset(self) -> None:
+        """Forget the plan and all counters (start of a new run)."""
+        self._w = None  # last primal solution
+        self._lam_g = None
+        self._lam_x = None
+        self._t_last: float | None = None
+        self._plan_ok = False  # last stored plan came from a successful solve
+        self._solve_times: list[float] = []
+        self._counts = {"solve_count": 0, "failures": 0, "fallbacks": 0, "fallback_plan": 0,
+                        "fallback_lqr": 0, "cold_starts": 0, "exceptions": 0, "iterations_total": 0}
+        self._statuses: dict[str, int] = {}
+
+    def lqr_law(self, x) -> float:
+        """Saturated LQR fallback ``sat(-K x)``."""
+        return saturate(float(-(self.K @ np.asarray(x, float)).item()), self.u_max)
+
+    # ------------------------------------------------------------------ warm start
+    def _rollout_guess(self, x0: np.ndarray) -> np.ndarray:
+        """Initial guess from a saturated-LQR rollout of the prediction model (RK4 per sample)."""
+        pr = self.problem
+        w = np.zeros(pr.nw)
+        x = np.asarray(x0, float)
+        for i in range(pr.N + 1):
+            u = self.lqr_law(x)
+            w[pr.x_index[i]] = x
+            if i < pr.nu_nodes:
+                w[pr.u_index[i]] = u
+            x = rk4_step(self._f_np, x, u, self.sample_time)
+            if not np.all(np.isfinite(x)) or abs(x[1]) > math.pi:
+                x = w[pr.x_index[i]]  # keep the guess bounded if the rollout diverges
+        return w
+
+    def _shift(self, v: np.ndarray, blocks: list[list[int]]) -> np.ndarray:
+        """Shift a stage-wise vector by one stage, repeating the last stage."""
+        out = v.copy()
+        for a, b in zip(blocks[:-1], blocks[1:]):
+            out[a] = v[b]
+        return out
+
+    def _stage_blocks(self) -> list[list[int]]:
+        pr = self.problem
+        blocks = []
+        for i in range(pr.N + 1):
+            blk = list(pr.x_index[i])
+            if i < pr.nu_nodes:
+                blk.append(pr.u_index[i])
+            blocks.append(blk)
+        # the 'zoh' layout has no u_N: pad the last block so lengths match when shifting
+        if len(blocks[-1]) != len(blocks[-2]):
+            blocks[-1] = blocks[-1] + [blocks[-2][-1]]
+        return blocks
+
+    def _is_fresh(self, t: float) -> bool:
+        return self._t_last is not None and abs((t - self._t_last) - self.sample_time) <= 1e-6 * max(1.0, self.sample_time)
+
+    # ------------------------------------------------------------------ step
+    def make_step(self, t: float, x: np.ndarray) -> tuple[float, StepInfo]:
+        t_start = time.perf_counter()
+        pr = self.problem
+        s = self.settings
+        x = np.asarray(x, float).reshape(4)
+        fresh = self._is_fresh(t) and self._w is not None
+        blocks = self._stage_blocks()
+        args: dict[str, Any] = {"p": x, "lbx": pr.lbw, "ubx": pr.ubw, "lbg": pr.lbg, "ubg": pr.ubg}
+        if fresh and s.warm_start:
+            w0 = self._shift(self._w, blocks)
+            w0[pr.x_index[0]] = x
+            args["x0"] = w0
+            if s.warm_start_dual and self._lam_g is not None:
+                lg = self._lam_g.copy()
+                lg[4:-4] = self._lam_g[8:]
+                args["lam_g0"] = lg
+                args["lam_x0"] = self._shift(self._lam_x, blocks)
+        else:
+            if not fresh:
+                self._counts["cold_starts"] += 1
+            args["x0"] = self._rollout_guess(x)
+        # the previous plan's next input, available only if that plan is fresh and converged
+        plan_u = None
+        if fresh and self._plan_ok and pr.nu_nodes > 1:
+            plan_u = float(self._w[pr.u_index[1]])
+
+        status, iters, ok = "exception", 0, False
+        self._counts["solve_count"] += 1
+        try:
+            sol = pr.solver(**args)
+            st = pr.solver.stats()
+            status = str(st.get("return_status", "unknown"))
+            iters = int(st.get("iter_count", 0))
+            w = np.asarray(sol["x"], float).ravel()
+            finite = bool(np.all(np.isfinite(w)))
+            if s.solver == "rti":
+                # one SQP iteration is the method, not a failure: accept any finite iterate
+                ok = finite and status in ("Maximum_Iterations_Exceeded", "Solve_Succeeded", "Search_Direction_Becomes_Too_Small")
+            elif s.solver == "ipopt":
+                ok = finite and status in _IPOPT_OK
+            else:
+                ok = finite and bool(st.get("success", False))
+        except Exception as exc:  # CasADi raised: an outcome, recorded below
+            status = f"exception: {type(exc).__name__}"
+            self._counts["exceptions"] += 1
+            w = None
+        self._counts["iterations_total"] += iters
+        self._statuses[status] = self._statuses.get(status, 0) + 1
+
+        fallback = False
+        if ok:
+            u = saturate(float(w[pr.u_index[0]]), self.u_max)
+            self._w = w
+            self._lam_g = np.asarray(sol["lam_g"], float).ravel()
+            self._lam_x = np.asarray(sol["lam_x"], float).ravel()
+            self._plan_ok = True
+        else:
+            self._counts["failures"] += 1
+            self._counts["fallbacks"] += 1
+            fallback = True
+            if s.fallback == "shifted_plan" and plan_u is not None:
+                u = saturate(plan_u, self.u_max)
+                self._counts["fallback_plan"] += 1
+                # keep shifting the last good plan so a second failure uses its next input
+                self._w = self._shift(self._w, blocks)
+                self._lam_g = None
+                self._plan_ok = True
+            else:
+                u = self.lqr_law(x)
+                self._counts["fallback_lqr"] += 1
+                self._w = None
+                self._plan_ok = False
+        self._t_last = float(t)
+        dt_wall = time.perf_counter() - t_start
+        self._solve_times.append(dt_wall)
+        return u, StepInfo(mode="nmpc", solve_time=dt_wall, iterations=iters, status=status, fallback=fallback)
+
+    def predicted_plan(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """Last stored plan as ``(X (N+1, 4), U)``, or None."""
+        if self._w is None:
+            return None
+        pr = self.problem
+        return (np.array([self._w[idx] for idx in pr.x_index]), self._w[pr.u_index].copy())
+
+    def statistics(self) -> dict[str, Any]:
+        st = np.asarray(self._solve_times, float)
+        out: dict[str, Any] = dict(self._counts)
+        out.update({
+            "solver": self.settings.solver,
+            "horizon": int(self.settings.horizon),
+            "solve_time_median_s": float(np.median(st)) if st.size else 0.0,
+            "solve_time_p99_s": float(np.percentile(st, 99)) if st.size else 0.0,
+            "solve_time_max_s": float(st.max()) if st.size else 0.0,
+            "solve_time_mean_s": float(st.mean()) if st.size else 0.0,
+            "solve_time_total_s": float(st.sum()),
+            "statuses": dict(self._statuses),
+        })
+        return out
+
+
+def build(params: Parameters, u_max: float, sample_time: float, cfg: Mapping[str, Any] | None,
+          options: ModelOptions = ModelOptions()) -> NMPCController:
+    """Factory: ``NMPCController`` with settings from ``cfg['nmpc']`` (missing -> defaults)."""
+    section = dict((cfg or {}).get("nmpc", {}) or {})
+    return NMPCController(params, u_max, sample_time, NMPCSettings.from_mapping(section), options)

@@ -1,0 +1,71 @@
+"""Horizon study for the NMPC (the paper gives no N_p): recovery from 45 deg vs horizon.
+
+For each horizon ``N_p`` the standalone NMPC (paper weights, Eq. 39; the paper's cost
+without terminal term) recovers the ODE plant from ``theta_0`` and the study records
+the outcome, the settling time (5 % band, :func:`hybridbalance.metrics.performance_indices`)
+and the solve times. ``python -m hybridbalance.studies.horizon`` prints one JSON row per
+horizon.
+
+Result on this machine (2 cores, 0.02 s sample, u_max = 80 N m, theta_0 = 45 deg, 6 s,
+default solver settings), filled in from the study's own output:
+
+RESULTS_PLACEHOLDER
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from dataclasses import replace
+from typing import Any, Iterable
+
+import numpy as np
+
+from hybridbalance.controllers.nmpc import NMPCController, NMPCSettings
+from hybridbalance.metrics import performance_indices
+from hybridbalance.model import ModelOptions, Parameters
+from hybridbalance.plants.ode import ODEPlant
+from hybridbalance.simulate import simulate
+
+__all__ = ["horizon_study"]
+
+
+def horizon_study(
+    horizons: Iterable[int] = (10, 20, 30, 40, 50, 60, 80),
+    sample_time: float = 0.02,
+    u_max: float = 80.0,
+    theta0_deg: float = 45.0,
+    duration: float = 6.0,
+    settings: NMPCSettings | None = None,
+    params: Parameters | None = None,
+    options: ModelOptions = ModelOptions(),
+) -> list[dict[str, Any]]:
+    """One row per horizon: outcome, settling time (s or None), solve times (ms), failures."""
+    params = params or Parameters()
+    base = settings or NMPCSettings()
+    rows = []
+    for n in horizons:
+        ctrl = NMPCController(params, u_max, sample_time, replace(base, horizon=int(n)), options)
+        rec = simulate(ctrl, ODEPlant(params, options), [0.0, math.radians(theta0_deg), 0.0, 0.0],
+                       duration, sample_time)
+        idx = performance_indices(rec.t, rec.theta, math.radians(theta0_deg), failed=rec.failed)
+        st = ctrl.statistics()
+        rows.append({
+            "horizon": int(n),
+            "prediction_time_s": round(n * sample_time, 6),
+            "outcome": rec.outcome,
+            "settling_time_s": idx.settling_time_s,
+            "median_solve_ms": 1e3 * st["solve_time_median_s"],
+            "max_solve_ms": 1e3 * st["solve_time_max_s"],
+            "iterations_total": st["iterations_total"],
+            "failures": st["failures"],
+            "final_theta_deg": float(np.degrees(rec.theta[-1])),
+        })
+    return rows
+
+
+if __name__ == "__main__":  # pragma: no cover - manual study
+    hs = [int(a) for a in sys.argv[1:]] or [10, 20, 30, 40, 50, 60, 80]
+    for row in horizon_study(hs):
+        print(json.dumps(row), flush=True)
