@@ -1,0 +1,28 @@
+"""LQR (Eqs. 35-37): gain against an independent Riccati solve, closed-loop stability, saturation."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.linalg import solve_continuous_are
+
+from hybridbalance.controllers.lqr import LQRController, LQRSettings, lqr_gain
+from hybridbalance.model import ModelOptions, linearise
+
+
+@pytest.mark.parametrize("opt", [ModelOptions(False), ModelOptions(True)])
+def test_gain_matches_scipy_riccati_and_is_hurwitz(params, opt):
+    A, B = linearise(params, opt)
+    s = LQRSettings()
+    P = solve_continuous_are(A, B, np.diag(s.Q), np.atleast_2d(s.R))
+    K_ref = np.linalg.solve(np.atleast_2d(s.R), B.T @ P)
+    K = lqr_gain(params, s, opt)
+    np.testing.assert_allclose(K, K_ref, rtol=1e-8)
+    assert np.all(np.linalg.eigvals(A - B @ K).real < 0)
+
+
+def test_input_is_saturated(params):
+    c = LQRController(params, u_max=10.0)
+    u, info = c.make_step(0.0, np.array([0.0, 0.5, 0.0, 0.0]))
+    assert abs(u) == pytest.approx(10.0) and info.mode == "lqr"
+    assert c.control_law(np.array([0.0, 0.5, 0.0, 0.0])) == pytest.approx(-(c.K @ [0, 0.5, 0, 0])[0])

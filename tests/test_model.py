@@ -1,0 +1,131 @@
+"""Tests of hybridbalance.model against independent facts (energy, virtual work, Jacobians)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from hybridbalance.model import (
+    ModelOptions, Parameters, accelerations, casadi_dynamics, centre_of_mass, dynamics,
+    dynamics_vectorised, linearise, mass_matrix,
+)
+
+OPTIONS = [ModelOptions(False), ModelOptions(True)]
+
+
+def test_m_p_is_derived_from_eq1(params):
+    assert params.m_p == pytest.approx(params.m_b + params.m_h)
+    assert params.m_p == pytest.approx(53.0)  # Table 1 prints 53
+    assert "m_p" not in {f for f in Parameters.__dataclass_fields__}
+
+
+@pytest.mark.parametrize("bad", [{"L": -1.0}, {"r": 0.0}, {"J_p": float("nan")}])
+def test_invalid_parameters_raise_with_name(bad):
+    with pytest.raises(ValueError, match=list(bad)[0]):
+        Parameters(**bad)
+
+
+def test_scaled_keeps_eq1(params):
+    q = params.scaled(mass_factor=1.2, length_factor=0.8)
+    assert q.m_p == pytest.approx(1.2 * params.m_p)
+    assert q.L == pytest.approx(0.8 * params.L)
+    assert q.J_p == params.J_p
+
+
+def _lagrangian_rhs(x, u, F, p, reaction):
+    """Independent derivation: build M, C, G from the energies of Eqs. 3-5 with numpy and solve."""
+    y, th, yd, thd = x
+    # kinetic energy T = 1/2 v^T M v with v=[yd, thd]; CoM velocity of the body (yd + L c thd, -L s thd)
+    M = np.array([[p.m_p + 2 * p.m_w + 2 * p.J_w / p.r**2, p.m_p * p.L * math.cos(th)],
+                  [p.m_p * p.L * math.cos(th), p.J_p + p.m_p * p.L**2]])
+    # d/dt(dT/dv) - dT/dq: only M12 depends on theta -> Coriolis term -m_p L sin(th) thd^2 in the y row
+    coriolis = np.array([-p.m_p * p.L * math.sin(th) * thd**2, 0.0])
+    gravity = np.array([0.0, -p.m_p * p.g * p.L * math.sin(th)])  # dV/dq with V = m_p g L cos(th)
+    # generalised forces: torque u on each wheel (absolute angle alpha = y/r) and F at the CoM
+    Q = np.array([2 * u / p.r + F, F * p.L * math.cos(th) - (2 * u if reaction else 0.0)])
+    acc = np.linalg.solve(M, Q - coriolis - gravity)
+    return np.array([yd, thd, acc[0], acc[1]])
+
+
+@pytest.mark.parametrize("opt", OPTIONS)
+def test_eq31_solves_eq26(params, opt):
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        x = rng.uniform([-1, -1.2, -2, -3], [1, 1.2, 2, 3])
+        u, F = rng.uniform(-80, 80), rng.uniform(-50, 50)
+        np.testing.assert_allclose(dynamics(x, u, params, F, opt), _lagrangian_rhs(x, u, F, params, opt.body_reaction_torque),
+                                   rtol=1e-12, atol=1e-12)
+
+
+def _energy(x, p):
+    M11, M12, M22 = mass_matrix(x[1], p)
+    v = np.array([x[2], x[3]])
+    M = np.array([[M11, M12], [M12, M22]])
+    return 0.5 * v @ M @ v + p.m_p * p.g * p.L * math.cos(x[1])
+
+
+@pytest.mark.parametrize("opt", OPTIONS)
+def test_power_balance(params, opt):
+    """dE/dt equals the power of the inputs: 2u/r ydot (+ -2u thetadot with reaction) + F * CoM velocity."""
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        x = rng.uniform([-1, -1, -2, -3], [1, 1, 2, 3])
+        u, F = rng.uniform(-80, 80), rng.uniform(-50, 50)
+        xd = dynamics(x, u, params, F, opt)
+        h = 1e-6
+        dE = (_energy(x + h * xd, params) - _energy(x - h * xd, params)) / (2 * h)
+        com_vel = x[2] + params.L * math.cos(x[1]) * x[3]
+        power = 2 * u / params.r * x[2] + F * com_vel - (2 * u * x[3] if opt.body_reaction_torque else 0.0)
+        assert dE == pytest.approx(power, rel=1e-6, abs=1e-6)
+
+
+def test_disturbance_generalised_forces_from_virtual_work(params):
+    """Q = J_com^T F: the CoM horizontal Jacobian w.r.t. (y, theta) is (1, L cos theta)."""
+    th = 0.4
+    x = np.array([0.0, th, 0.0, 0.0])
+    h = 1e-7
+    J = [(centre_of_mass(x + h * e, params)[0] - centre_of_mass(x - h * e, params)[0]) / (2 * h)
+         for e in (np.eye(4)[0], np.eye(4)[1])]
+    F = 10.0
+    M11, M12, M22 = mass_matrix(th, params)
+    M = np.array([[M11, M12], [M12, M22]])
+    base = dynamics(x, 0.0, params, 0.0)[2:]
+    with_f = dynamics(x, 0.0, params, F)[2:]
+    np.testing.assert_allclose(M @ (with_f - base), F * np.array(J), rtol=1e-6)
+
+
+@pytest.mark.parametrize("opt", OPTIONS)
+def test_linearisation_matches_casadi_jacobian_and_finite_differences(params, opt):
+    import casadi as ca
+
+    A, B = linearise(params, opt)
+    f = casadi_dynamics(params, opt)
+    x, u = ca.SX.sym("x", 4), ca.SX.sym("u")
+    jac = ca.Function("j", [x, u], [ca.jacobian(f(x, u), x), ca.jacobian(f(x, u), u)])
+    Aj, Bj = (np.array(v) for v in jac(np.zeros(4), 0.0))
+    np.testing.assert_allclose(A, Aj, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(B, Bj, rtol=1e-12, atol=1e-12)
+    h = 1e-6
+    Afd = np.column_stack([(dynamics(h * e, 0, params, 0, opt) - dynamics(-h * e, 0, params, 0, opt)) / (2 * h) for e in np.eye(4)])
+    Bfd = ((dynamics(np.zeros(4), h, params, 0, opt) - dynamics(np.zeros(4), -h, params, 0, opt)) / (2 * h)).reshape(4, 1)
+    np.testing.assert_allclose(A, Afd, rtol=1e-7, atol=1e-8)
+    np.testing.assert_allclose(B, Bfd, rtol=1e-7, atol=1e-8)
+
+
+def test_numpy_casadi_and_vectorised_forms_agree(params):
+    f = casadi_dynamics(params, with_force=True)
+    rng = np.random.default_rng(2)
+    X = rng.uniform(-1, 1, (30, 4))
+    U = rng.uniform(-50, 50, 30)
+    V = dynamics_vectorised(X, U, params, 5.0)
+    for x, u, v in zip(X, U, V):
+        np.testing.assert_allclose(np.array(f(x, u, 5.0)).ravel(), dynamics(x, u, params, 5.0), rtol=1e-13, atol=1e-12)
+        np.testing.assert_allclose(v, dynamics(x, u, params, 5.0), rtol=1e-13, atol=1e-12)
+
+
+def test_upright_is_an_unstable_equilibrium(params):
+    assert np.allclose(dynamics(np.zeros(4), 0.0, params), 0.0)
+    yd, thd = accelerations(0.1, 0.0, 0.0, 0.0, params)
+    assert thd > 0 and yd < 0  # falls forward, axle pushed back

@@ -1,0 +1,75 @@
+"""Closed loop: zero-order hold, overturn detection, failures as outcomes, save/load round trip."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from hybridbalance.controllers.base import StepInfo
+from hybridbalance.controllers.lqr import LQRController
+from hybridbalance.plants.ode import ODEPlant
+from hybridbalance.simulate import RunRecord, simulate
+
+
+class _Constant:
+    name = "const"
+    u_max = 100.0
+
+    def __init__(self, u=0.0, raise_at=None):
+        self.u, self.raise_at, self.calls = u, raise_at, []
+
+    def reset(self):
+        self.calls = []
+
+    def make_step(self, t, x):
+        self.calls.append(t)
+        if self.raise_at is not None and t >= self.raise_at:
+            raise RuntimeError("solver exploded")
+        return self.u, StepInfo(mode="const")
+
+    def statistics(self):
+        return {"calls": len(self.calls)}
+
+
+def test_lqr_recovers_from_35_deg(params):
+    rec = simulate(LQRController(params, 80.0), ODEPlant(params), [0, math.radians(35), 0, 0], 10.0, 0.01)
+    assert rec.outcome == "completed"
+    assert abs(rec.theta[-1]) < math.radians(0.1)
+    assert len(rec.t) == 1001 and rec.t[-1] == pytest.approx(10.0)
+    assert set(rec.mode) == {"lqr"}
+
+
+def test_controller_is_sampled_at_the_sample_period(params):
+    c = _Constant(0.0)
+    simulate(c, ODEPlant(params), [0, 0.0, 0, 0], 1.0, 0.02)
+    np.testing.assert_allclose(np.diff(c.calls), 0.02)
+    assert len(c.calls) == 50
+
+
+def test_overturn_is_a_failed_outcome(params):
+    rec = simulate(_Constant(0.0), ODEPlant(params), [0, 0.2, 0, 0], 10.0, 0.01)
+    assert rec.outcome == "failed" and "overturned" in rec.failure_reason
+    assert abs(rec.theta[-1]) >= math.pi / 2 and rec.t[-1] < 10.0
+    assert np.all(np.isfinite(rec.x))
+
+
+def test_controller_exception_is_recorded_not_raised(params):
+    rec = simulate(_Constant(0.0, raise_at=0.05), ODEPlant(params), [0, 0.01, 0, 0], 1.0, 0.01)
+    assert rec.outcome == "failed" and "solver exploded" in rec.failure_reason
+    assert len(rec.t) == len(rec.u) == len(rec.mode)
+
+
+def test_save_load_round_trip(tmp_path, params):
+    rec = simulate(LQRController(params, 80.0), ODEPlant(params), [0, 0.3, 0, 0], 0.5, 0.01)
+    rec.save(tmp_path / "r.csv", tmp_path / "r.json", meta={"case": "x"})
+    back = RunRecord.load(tmp_path / "r.csv", tmp_path / "r.json")
+    np.testing.assert_array_equal(back.x, rec.x)
+    np.testing.assert_array_equal(back.u, rec.u)
+    assert back.mode == rec.mode and back.outcome == rec.outcome
+
+
+def test_invalid_duration(params):
+    with pytest.raises(ValueError):
+        simulate(_Constant(), ODEPlant(params), [0, 0, 0, 0], 0.0, 0.01)
