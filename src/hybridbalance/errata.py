@@ -35,8 +35,8 @@ ERRATA: tuple[Erratum, ...] = (
         "E2", "Eq. 46 (Hermite-Simpson midpoint)",
         "x_m = (x_k + x_{k+1})/2 + dt/8 [f(x_{k+1},u_{k+1}) - f(x_k,u_k)]",
         "x_m = (x_k + x_{k+1})/2 + dt/8 [f(x_k,u_k) - f(x_{k+1},u_{k+1})]",
-        "With the printed sign the collocation is no longer the cubic-Hermite midpoint and the step loses its "
-        "fourth-order accuracy. The correct form is used in the NMPC transcription.",
+        "With the printed sign the midpoint is off by dt/4 (f_{k+1} - f_k) = O(dt^2) and the step drops from "
+        "fourth to second order. The correct form is used in the NMPC transcription.",
         "tests/test_discretisation.py (convergence order of both signs)",
     ),
 )
