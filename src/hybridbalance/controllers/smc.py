@@ -1,0 +1,201 @@
+"""Sliding-mode benchmark controller, Sect. 4.3.2 (linear switching surface, boundary layer).
+
+The paper benchmarks its hybrid controller against "SMC" under the same model and input
+bound but does not print the law. This module implements the classical sliding-mode
+design for an underactuated single-input plant, with the switching surface designed as
+a linear state feedback on the reduced-order sliding dynamics:
+
+* **Surface design** (regular form; Utkin, *Sliding Modes in Control and Optimization*,
+  Springer 1992, Ch. 7; Edwards & Spurgeon, *Sliding Mode Control: Theory and
+  Applications*, Taylor & Francis 1998, Sect. 4.2). The linearised model of Eq. 33,
+  ``xdot = A x + B u`` with ``B = [0, 0, b3, b4]^T``, is brought to regular form with
+  ``z1 = [y, theta, ydot - (b3/b4) thetadot]`` (no input enters) and
+  ``z2 = thetadot``::
+
+      z1dot = A11 z1 + A12 z2,    z2dot = A21 z1 + A22 z2 + b4 u.
+
+  On the surface ``s = z2 + K1 z1 = 0`` the motion is ``z1dot = (A11 - A12 K1) z1``;
+  ``K1`` places its three poles (``SMCSettings.surface_poles``). The surface is
+  ``s = c^T x`` with ``c^T = [K1, 1] T``. Turning the surface design into a linear
+  state-feedback design of the reduced system is the approach Guo, Xu & Lee use for a
+  wheeled inverted pendulum ("Design and implementation of a new sliding mode
+  controller on an underactuated wheeled inverted pendulum", J. Franklin Inst. 351
+  (2014) 2261-2282), there with LQR/LMI; here with pole placement so the tuning grid
+  is over the sliding-mode poles directly.
+
+* **Control** (equivalent control plus switching term, Utkin 1992; boundary layer of
+  Slotine & Li, *Applied Nonlinear Control*, Prentice Hall 1991, Sect. 7.2). The plant
+  is affine in the input, ``xdot = f0(x) + g(x) u`` (Eq. 31 is linear in ``u``), and
+  both ``f0`` and ``g`` are evaluated from the shared nonlinear model
+  :func:`hybridbalance.model.accelerations`. Imposing the reaching law
+  ``sdot = -k sat(s/phi) - q s`` gives::
+
+      u = sat_umax( -(c^T f0(x) + k sat(s/phi) + q s) / (c^T g(x)) ),
+
+  where ``sat(s/phi)`` replaces ``sign(s)`` inside the boundary layer ``|s| < phi``
+  (against chattering) and ``sat_umax`` is the input bound ``+-u_max`` of Eq. 40,
+  the same bound as the hybrid controller's.
+
+Notes
+-----
+``c^T g(x) = 2/(r Delta(theta)) (c3 M22 - c4 m_p L cos(theta))`` depends on ``theta``
+and vanishes where ``cos(theta) = c3 M22 / (c4 m_p L)``: there the input has no
+authority over ``s`` and the equivalent control is undefined, a structural limit of a
+linear surface on this plant. With the tuned surface this happens at 63.5 deg. When
+``|c^T g|`` falls below ``gain_guard |c^T B|`` (from about 52 deg on) or changes sign,
+the law uses ``c^T B`` instead (counted in ``statistics()['gain_guard_steps']``). In
+the benchmark runs (15-45 deg from rest, the peak angle is the initial one) the guard
+never acts (tested).
+
+Tuning (:mod:`hybridbalance.studies.smc_tuning`, ODE plant, u_max = 80 N m, sample
+time 0.01 s, 10 s runs, tuning angles 15/25/35 deg): the full grid of 6 pole sets x 4
+switching gains x 3 boundary layers x 2 proportional gains (144 candidates); a
+candidate must stay upright and settle at every tuning angle (131 did); among those the
+smallest mean over the three angles of the paper's five-index cost (Eqs. 41-43,
+normalised over the admissible set) wins. Result: poles (-1, -2, -3) 1/s, k = 50,
+phi = 0.5 rad/s, q = 5 1/s, mean J5 = 0.00898, settling times 1.41/1.47/1.54 s at
+15/25/35 deg. The ten best candidates all share the poles (-1, -2, -3) and lie within
+0.0013 of each other in mean J5 (k, phi, q matter little once the reaching phase is
+fast); faster pole sets settle more slowly in theta (a larger wheel excursion first).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from scipy.signal import place_poles
+
+from hybridbalance.controllers.base import StepInfo, saturate
+from hybridbalance.model import ModelOptions, Parameters, accelerations, linearise
+
+__all__ = ["SMCSettings", "SMCController", "sliding_surface", "regular_form", "build"]
+
+
+@dataclass(frozen=True)
+class SMCSettings:
+    """Settings of the sliding-mode benchmark (tuned by :mod:`hybridbalance.studies.smc_tuning`)."""
+
+    surface_poles: tuple[float, float, float] = (-1.0, -2.0, -3.0)
+    """Poles of the reduced-order sliding motion ``z1dot = (A11 - A12 K1) z1`` (1/s);
+    three distinct negative reals. Tuned (best of 6 sets in 0.5-6 1/s, module docstring)."""
+    switching_gain: float = 50.0
+    """Switching gain ``k`` of the reaching law ``sdot = -k sat(s/phi) - q s`` (rad/s^2,
+    ``s`` is in rad/s). Tuned (grid 5, 10, 20, 50)."""
+    boundary_layer: float = 0.5
+    """Boundary-layer half-width ``phi`` of ``sat(s/phi)`` (rad/s, the unit of ``s``);
+    replaces ``sign(s)`` against chattering. Tuned (grid 0.1, 0.5, 2)."""
+    proportional_gain: float = 5.0
+    """Proportional reaching-law gain ``q`` (1/s); 0 is the plain constant-rate law.
+    Tuned (grid 0, 5)."""
+    gain_guard: float = 0.2
+    """Smallest admissible ``|c^T g(x)| / |c^T B|`` before the law falls back to the upright
+    input gain ``c^T B`` (-). 0.2: far from any value met in the tuned runs, only a guard."""
+
+
+def regular_form(A: np.ndarray, B: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Transformation ``T`` to regular form and the blocks ``(A11, A12)``.
+
+    ``z = T x`` with ``z1 = [y, theta, ydot - (b3/b4) thetadot]`` (input-free) and
+    ``z2 = thetadot``. Returns ``(T, A11, A12)`` with ``A11`` 3x3 and ``A12`` 3x1.
+    """
+    b = np.asarray(B, float).reshape(4)
+    if abs(b[3]) < 1e-12 or abs(b[0]) > 0 or abs(b[1]) > 0:
+        raise ValueError(f"expected B = [0, 0, b3, b4] with b4 != 0, got {b}")
+    T = np.eye(4)
+    T[2, 3] = -b[2] / b[3]
+    Abar = T @ A @ np.linalg.inv(T)
+    Bbar = T @ b
+    assert np.allclose(Bbar[:3], 0.0)
+    return T, Abar[:3, :3], Abar[:3, 3:4]
+
+
+def sliding_surface(A: np.ndarray, B: np.ndarray, poles) -> np.ndarray:
+    """Surface vector ``c`` (4,) of ``s = c^T x`` whose sliding motion has the given poles.
+
+    Places the eigenvalues of ``A11 - A12 K1`` (regular form, :func:`regular_form`) and
+    returns ``c^T = [K1, 1] T``, normalised so the ``thetadot`` coefficient is 1.
+    """
+    poles = np.asarray(poles, float)
+    if poles.shape != (3,) or np.any(poles >= 0) or len(set(poles.tolist())) != 3:
+        raise ValueError(f"surface_poles must be three distinct negative numbers, got {poles}")
+    T, A11, A12 = regular_form(A, B)
+    K1 = place_poles(A11, A12, poles).gain_matrix.reshape(3)
+    return np.concatenate([K1, [1.0]]) @ T
+
+
+@dataclass
+class SMCController:
+    """Sliding-mode controller (see module docstring) with the input bound ``u_max``."""
+
+    params: Parameters
+    u_max: float
+    settings: SMCSettings = field(default_factory=SMCSettings)
+    options: ModelOptions = field(default_factory=ModelOptions)
+    name: str = "smc"
+
+    def __post_init__(self) -> None:
+        s = self.settings
+        if not (s.switching_gain >= 0 and s.boundary_layer > 0 and s.proportional_gain >= 0):
+            raise ValueError("switching_gain >= 0, boundary_layer > 0, proportional_gain >= 0 required")
+        self.A, self.B = linearise(self.params, self.options)
+        self.c = sliding_surface(self.A, self.B, s.surface_poles)
+        self._c = self.c.tolist()
+        self.cB = float(self.c @ self.B.ravel())
+        self.reset()
+
+    def reset(self) -> None:
+        self._steps = 0
+        self._saturated = 0
+        self._in_layer = 0
+        self._guard = 0
+
+    def surface(self, x) -> float:
+        """Sliding variable ``s = c^T x`` (rad/s)."""
+        return sum(ci * xi for ci, xi in zip(self._c, x))
+
+    def control_law(self, x) -> tuple[float, float, bool]:
+        """Unsaturated input, the sliding variable and whether the gain guard acted."""
+        p, o = self.params, self.options
+        # f(x, u) is affine in u: f0 = f(x, 0), g = f(x, 1) - f(x, 0), exactly
+        a0y, a0t = accelerations(x[1], x[3], 0.0, 0.0, p, o)
+        a1y, a1t = accelerations(x[1], x[3], 1.0, 0.0, p, o)
+        c = self._c
+        cf0 = c[0] * x[2] + c[1] * x[3] + c[2] * a0y + c[3] * a0t
+        cg = c[2] * (a1y - a0y) + c[3] * (a1t - a0t)
+        guard = cg * self.cB <= 0 or abs(cg) < self.settings.gain_guard * abs(self.cB)
+        if guard:
+            cg = self.cB
+        s = self.surface(x)
+        st = self.settings
+        sat = max(-1.0, min(1.0, s / st.boundary_layer))
+        u = -(cf0 + st.switching_gain * sat + st.proportional_gain * s) / cg
+        return u, s, guard
+
+    def make_step(self, t: float, x: np.ndarray) -> tuple[float, StepInfo]:
+        t0 = time.perf_counter()
+        u, s, guard = self.control_law(x)
+        u_sat = saturate(u, self.u_max)
+        self._steps += 1
+        self._saturated += int(u_sat != u)
+        self._in_layer += int(abs(s) < self.settings.boundary_layer)
+        self._guard += int(guard)
+        return u_sat, StepInfo(mode="smc", solve_time=time.perf_counter() - t0, extra={"s": s})
+
+    def statistics(self) -> dict[str, Any]:
+        return {
+            "smc_steps": self._steps,
+            "saturated_steps": self._saturated,
+            "boundary_layer_steps": self._in_layer,
+            "gain_guard_steps": self._guard,
+        }
+
+
+def build(params: Parameters, u_max: float, sample_time: float, cfg, options: ModelOptions = ModelOptions()) -> SMCController:
+    """Factory used by :func:`hybridbalance.controllers.make_controller` (reads ``cfg['smc']``)."""
+    from hybridbalance.config import settings_from_mapping
+
+    settings = settings_from_mapping(SMCSettings, cfg.get("smc", {}), "smc")
+    return SMCController(params, u_max, settings, options)

@@ -1,0 +1,189 @@
+"""Tuning procedure of the sliding-mode benchmark (Sect. 4.3.2) and its large-angle outcomes.
+
+The paper does not print its SMC law or gains, so a fair benchmark needs a tuning that
+does not depend on the result it is compared with. The procedure:
+
+1. **Candidates**: the full grid :data:`DEFAULT_GRID` over the sliding-motion poles,
+   the switching gain ``k``, the boundary layer ``phi`` and the proportional reaching
+   gain ``q`` of :class:`hybridbalance.controllers.smc.SMCSettings`.
+2. **Runs**: each candidate recovers from the tuning angles 15, 25 and 35 deg (the
+   angles at which the paper's SMC is stable, Table 6) on the ODE plant (Eq. 33),
+   sample time 0.01 s, 10 s, with the same input bound ``u_max`` as the other
+   controllers. 40 and 45 deg are **not** used for tuning: they are the test.
+3. **Admissibility**: a candidate must stay upright and settle (5 % band) at every
+   tuning angle.
+4. **Selection**: for each tuning angle the paper's five-index cost ``J5`` (Eqs. 41-43,
+   min-max normalised over the admissible candidates) is computed; the candidate with
+   the smallest mean ``J5`` over the tuning angles wins (the same criterion the paper
+   uses to choose its switching threshold, so neither side gets a friendlier measure).
+
+:func:`large_angle_outcomes` then runs the tuned controller at 15-45 deg for several
+input bounds. ``python -m hybridbalance.studies.smc_tuning`` prints both.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import asdict, dataclass, replace
+from typing import Any, Iterable, Mapping, Sequence
+
+import numpy as np
+
+from hybridbalance.controllers.smc import SMCController, SMCSettings
+from hybridbalance.metrics import MetricSettings, five_index_cost, performance_indices
+from hybridbalance.model import ModelOptions, Parameters
+from hybridbalance.plants.ode import ODEPlant
+from hybridbalance.simulate import simulate
+
+__all__ = ["DEFAULT_GRID", "TUNING_ANGLES_DEG", "TEST_ANGLES_DEG", "candidate_grid", "run_case",
+           "tune", "TuningResult", "large_angle_outcomes"]
+
+TUNING_ANGLES_DEG = (15.0, 25.0, 35.0)
+"""Initial angles used to tune (deg)."""
+TEST_ANGLES_DEG = (15.0, 25.0, 35.0, 40.0, 45.0)
+"""Initial angles of the benchmark outcome table (Table 7) (deg)."""
+
+DEFAULT_GRID: dict[str, tuple] = {
+    "surface_poles": (
+        (-0.5, -1.0, -1.5),
+        (-1.0, -2.0, -3.0),
+        (-1.5, -3.0, -4.5),
+        (-2.0, -3.0, -4.0),
+        (-1.0, -3.0, -6.0),
+        (-2.0, -4.0, -6.0),
+    ),
+    "switching_gain": (5.0, 10.0, 20.0, 50.0),
+    "boundary_layer": (0.1, 0.5, 2.0),
+    "proportional_gain": (0.0, 5.0),
+}
+"""Tuning grid: pole sets span 0.5-6 1/s (slow to fast sliding motion); ``k`` and ``phi``
+one decade each side of the reaching speed needed to cross the ~1 rad/s initial ``s``."""
+
+
+def candidate_grid(grid: Mapping[str, Sequence] = DEFAULT_GRID, base: SMCSettings = SMCSettings()) -> list[SMCSettings]:
+    """All combinations of ``grid`` (keys are :class:`SMCSettings` fields) applied to ``base``."""
+    keys = list(grid)
+    return [replace(base, **dict(zip(keys, combo))) for combo in itertools.product(*(grid[k] for k in keys))]
+
+
+def run_case(
+    settings: SMCSettings,
+    theta0_deg: float,
+    u_max: float,
+    params: Parameters = Parameters(),
+    options: ModelOptions = ModelOptions(),
+    duration: float = 10.0,
+    sample_time: float = 0.01,
+    metric_settings: MetricSettings = MetricSettings(),
+) -> dict[str, Any]:
+    """One recovery run from ``theta0_deg`` at rest; returns outcome, indices and SMC counters."""
+    theta0 = math.radians(theta0_deg)
+    controller = SMCController(params, u_max, settings, options)
+    record = simulate(controller, ODEPlant(params, options), [0.0, theta0, 0.0, 0.0], duration, sample_time)
+    idx = performance_indices(record.t, record.theta, theta0, metric_settings, failed=record.failed)
+    return {
+        "theta0_deg": theta0_deg,
+        "u_max": u_max,
+        "outcome": "stable" if not record.failed else "failed",
+        "failure_reason": record.failure_reason,
+        "settled": idx.settled,
+        "peak_abs_u": float(np.max(np.abs(record.u))),
+        "final_y_m": float(record.x[-1, 0]),
+        "gain_guard_steps": record.statistics.get("controller_gain_guard_steps", 0),
+        **{k: v for k, v in asdict(idx).items()},
+    }
+
+
+@dataclass
+class TuningResult:
+    """Outcome of :func:`tune`."""
+
+    best: SMCSettings
+    """Winning settings."""
+    table: Any
+    """``pandas.DataFrame``: one row per (candidate, angle) with indices, admissibility and J5."""
+    summary: Any
+    """``pandas.DataFrame``: one row per candidate: settings, admissible, mean J5, mean settling time."""
+
+
+def tune(
+    u_max: float = 80.0,
+    grid: Mapping[str, Sequence] = DEFAULT_GRID,
+    angles_deg: Iterable[float] = TUNING_ANGLES_DEG,
+    params: Parameters = Parameters(),
+    options: ModelOptions = ModelOptions(),
+    duration: float = 10.0,
+    sample_time: float = 0.01,
+    metric_settings: MetricSettings = MetricSettings(),
+) -> TuningResult:
+    """Run the procedure of the module docstring and return the winner and the full table."""
+    import pandas as pd
+
+    angles = tuple(angles_deg)
+    candidates = candidate_grid(grid)
+    rows = []
+    for i, cand in enumerate(candidates):
+        for a in angles:
+            row = run_case(cand, a, u_max, params, options, duration, sample_time, metric_settings)
+            row.update(candidate=i, **{k: (str(v) if k == "surface_poles" else v) for k, v in asdict(cand).items()})
+            rows.append(row)
+    table = pd.DataFrame(rows)
+    ok = table.groupby("candidate").apply(lambda g: bool((g.outcome == "stable").all() and g.settled.all()))
+    table["admissible"] = table.candidate.map(ok)
+    table["J5"] = np.nan
+    adm = table[table.admissible]
+    if adm.empty:
+        raise RuntimeError("no SMC candidate stays upright and settles at every tuning angle")
+    for a in angles:
+        sub = adm[adm.theta0_deg == a]
+        j5 = five_index_cost(sub.settling_time_s, sub.steady_state_error_deg, sub.steady_state_sd_deg,
+                             sub.drift_rate_deg_s, sub.max_steady_state_deviation_deg,
+                             metric_settings.weights, metric_settings.unsettled_factor)
+        table.loc[sub.index, "J5"] = j5
+    summary = (table.groupby("candidate")
+               .agg(surface_poles=("surface_poles", "first"), switching_gain=("switching_gain", "first"),
+                    boundary_layer=("boundary_layer", "first"), proportional_gain=("proportional_gain", "first"),
+                    admissible=("admissible", "first"), mean_J5=("J5", "mean"),
+                    mean_settling_time_s=("settling_time_s", lambda s: float(np.mean([v for v in s if v is not None]))
+                                          if all(v is not None for v in s) else float("inf")))
+               .sort_values(["admissible", "mean_J5"], ascending=[False, True]))
+    best = candidates[int(summary.index[0])]
+    return TuningResult(best=best, table=table, summary=summary)
+
+
+def large_angle_outcomes(
+    settings: SMCSettings = SMCSettings(),
+    u_max_values: Iterable[float] = (60.0, 80.0, 100.0),
+    angles_deg: Iterable[float] = TEST_ANGLES_DEG,
+    params: Parameters = Parameters(),
+    options: ModelOptions = ModelOptions(),
+    duration: float = 10.0,
+    sample_time: float = 0.01,
+):
+    """Outcome and indices of ``settings`` at every (u_max, angle): a ``pandas.DataFrame``."""
+    import pandas as pd
+
+    rows = [run_case(settings, a, u, params, options, duration, sample_time)
+            for u in u_max_values for a in angles_deg]
+    return pd.DataFrame(rows)
+
+
+def main() -> None:  # pragma: no cover - a printing door, exercised by hand
+    import pandas as pd
+
+    pd.set_option("display.width", 200)
+    pd.set_option("display.max_columns", 30)
+    result = tune()
+    print("top 10 candidates (u_max = 80 N m):")
+    print(result.summary.head(10).to_string())
+    print(f"admissible: {int(result.summary.admissible.sum())} of {len(result.summary)}")
+    print("winner:", result.best)
+    out = large_angle_outcomes(result.best)
+    cols = ["u_max", "theta0_deg", "outcome", "settling_time_s", "steady_state_error_deg", "maximum_angle_deg",
+            "peak_abs_u", "gain_guard_steps"]
+    print(out[cols].to_string(index=False))
+
+
+if __name__ == "__main__":  # pragma: no cover
+    main()

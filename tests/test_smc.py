@@ -1,0 +1,138 @@
+"""Tests of the sliding-mode benchmark (hybridbalance.controllers.smc) and its tuning study."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from hybridbalance.config import ConfigError
+from hybridbalance.controllers.smc import SMCController, SMCSettings, build, regular_form, sliding_surface
+from hybridbalance.model import ModelOptions, Parameters, dynamics, linearise
+from hybridbalance.plants.ode import ODEPlant
+from hybridbalance.simulate import simulate
+from hybridbalance.metrics import performance_indices
+
+P = Parameters()
+POLE_SETS = [(-1.0, -2.0, -3.0), (-0.5, -1.0, -1.5), (-1.0, -3.0, -6.0), (-2.0, -4.0, -6.0)]
+OPTIONS = [ModelOptions(), ModelOptions(body_reaction_torque=True)]
+
+
+@pytest.mark.parametrize("options", OPTIONS, ids=["paper", "reaction"])
+def test_regular_form_removes_input_from_first_block(options):
+    A, B = linearise(P, options)
+    T, A11, A12 = regular_form(A, B)
+    TB = T @ B.ravel()
+    assert np.allclose(TB[:3], 0.0, atol=1e-14) and abs(TB[3]) > 0
+    Abar = T @ A @ np.linalg.inv(T)
+    assert np.allclose(Abar[:3, :3], A11) and np.allclose(Abar[:3, 3:], A12)
+
+
+@pytest.mark.parametrize("options", OPTIONS, ids=["paper", "reaction"])
+@pytest.mark.parametrize("poles", POLE_SETS)
+def test_sliding_motion_has_the_designed_poles(poles, options):
+    """Independent of the regular form: the equivalent-control closed loop on the
+    linearised model, A_eq = (I - B (c^T B)^-1 c^T) A, has the designed poles plus the
+    zero eigenvalue of the direction transversal to s = 0 (Utkin 1992)."""
+    A, B = linearise(P, options)
+    c = sliding_surface(A, B, poles)
+    cB = float(c @ B.ravel())
+    assert abs(cB) > 1e-6
+    A_eq = (np.eye(4) - np.outer(B.ravel(), c) / cB) @ A
+    eig = np.sort_complex(np.linalg.eigvals(A_eq))
+    expected = np.sort_complex(np.array(list(poles) + [0.0], complex))
+    assert np.allclose(eig, expected, atol=1e-7)
+    # the motion stays on s = 0: c^T A_eq = 0
+    assert np.allclose(c @ A_eq, 0.0, atol=1e-9)
+
+
+@pytest.mark.parametrize("poles", [(-1.0, -1.0, -2.0), (1.0, -2.0, -3.0), (-1.0, -2.0)])
+def test_invalid_poles_rejected(poles):
+    A, B = linearise(P)
+    with pytest.raises(ValueError):
+        sliding_surface(A, B, poles)
+
+
+@pytest.mark.parametrize("options", OPTIONS, ids=["paper", "reaction"])
+def test_reaching_law_holds_on_the_nonlinear_model(options):
+    """Unsaturated u makes sdot = c^T f(x, u) equal -k sat(s/phi) - q s, with f from
+    model.dynamics (not the controller's affine split)."""
+    st = SMCSettings()
+    smc = SMCController(P, 1e9, st, options)
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        x = rng.uniform([-1, -0.8, -2, -2], [1, 0.8, 2, 2])
+        u, s, guard = smc.control_law(x)
+        assert not guard
+        sdot = float(smc.c @ dynamics(x, u, P, 0.0, options))
+        target = -st.switching_gain * max(-1.0, min(1.0, s / st.boundary_layer)) - st.proportional_gain * s
+        assert sdot == pytest.approx(target, rel=1e-9, abs=1e-9)
+
+
+def test_input_gain_singularity_matches_closed_form():
+    """c^T g(theta) vanishes where cos(theta) = c3 M22 / (c4 m_p L) (module Notes); the
+    guard is inactive up to 50 deg, so the 15-45 deg benchmark runs never use it."""
+    smc = SMCController(P, 80.0)
+    c3, c4 = smc.c[2], smc.c[3]
+    M22 = P.J_p + P.m_p * P.L**2
+    theta_star = math.acos(c3 * M22 / (c4 * P.m_p * P.L))
+    for th in np.linspace(-math.radians(50), math.radians(50), 201):
+        assert not smc.control_law([0.0, th, 0.0, 0.0])[2]
+    assert smc.control_law([0.0, theta_star, 0.0, 0.0])[2]
+    assert smc.control_law([0.0, -theta_star - 0.01, 0.0, 0.0])[2]  # sign change beyond it
+    # the affine split of the controller agrees with the closed form on both sides
+    from hybridbalance.model import accelerations
+
+    def cg(th):
+        a0 = accelerations(th, 0.0, 0.0, 0.0, P)
+        a1 = accelerations(th, 0.0, 1.0, 0.0, P)
+        return c3 * (a1[0] - a0[0]) + c4 * (a1[1] - a0[1])
+
+    assert cg(theta_star - 1e-3) * cg(theta_star + 1e-3) < 0
+    assert abs(cg(theta_star)) < 1e-12
+
+
+def _recover(theta0_deg, u_max, settings=SMCSettings(), duration=10.0):
+    smc = SMCController(P, u_max, settings)
+    rec = simulate(smc, ODEPlant(P), [0.0, math.radians(theta0_deg), 0.0, 0.0], duration, 0.01)
+    return rec, performance_indices(rec.t, rec.theta, math.radians(theta0_deg), failed=rec.failed)
+
+
+def test_recovers_from_15_deg_on_ode_plant():
+    rec, idx = _recover(15.0, 80.0, duration=5.0)
+    assert rec.outcome == "completed"
+    assert idx.settled and idx.settling_time_s < 3.0
+    assert abs(rec.theta[-1]) < math.radians(0.1)
+    assert np.max(np.abs(rec.u)) <= 80.0
+    assert rec.statistics["controller_smc_steps"] == 500
+    assert set(rec.mode) == {"smc"}
+
+
+def test_input_bound_respected_when_saturating():
+    rec, _ = _recover(15.0, 20.0, duration=2.0)
+    assert np.max(np.abs(rec.u)) <= 20.0
+    assert np.max(np.abs(rec.u)) == 20.0  # the bound is actually active here
+    assert rec.statistics["controller_saturated_steps"] > 0
+
+
+def test_build_reads_config():
+    smc = build(P, 60.0, 0.01, {"smc": {"switching_gain": 10.0, "surface_poles": [-1.0, -2.0, -4.0]}})
+    assert smc.u_max == 60.0 and smc.settings.switching_gain == 10.0
+    assert smc.settings.surface_poles == (-1.0, -2.0, -4.0)
+    with pytest.raises(ConfigError, match="gain_typo"):
+        build(P, 60.0, 0.01, {"smc": {"gain_typo": 1.0}})
+
+
+def test_tuning_selects_an_admissible_minimum_of_a_small_grid():
+    from hybridbalance.studies.smc_tuning import tune
+
+    grid = {"surface_poles": ((-1.0, -2.0, -3.0), (-2.0, -4.0, -6.0)), "switching_gain": (5.0, 50.0),
+            "boundary_layer": (0.5,), "proportional_gain": (0.0,)}
+    res = tune(80.0, grid, angles_deg=(15.0, 35.0), duration=5.0)
+    assert len(res.summary) == 4 and len(res.table) == 8
+    adm = res.summary[res.summary.admissible]
+    assert res.summary.index[0] == adm.mean_J5.idxmin()
+    best_rows = res.table[res.table.candidate == res.summary.index[0]]
+    assert (best_rows.outcome == "stable").all() and best_rows.settled.all()
+    assert res.best.surface_poles in grid["surface_poles"]
