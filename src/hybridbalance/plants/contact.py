@@ -1,0 +1,312 @@
+"""Contact plant: a 2-D rigid-body wheel-ground simulation in pymunk (issue 5, Sect. 4.3.6).
+
+An independent check of the reduced model (Eqs. 28-33): nothing here uses the model's
+equations. Two rigid bodies in a vertical plane (pymunk ``x`` = the model's ``+y``,
+pymunk ``y`` = up):
+
+* the **wheel**, a disc of mass ``2 m_w``, moment ``2 J_w`` and radius ``r`` (both wheels
+  lumped; flat ground gives no yaw), the only body with a collision shape;
+* the **body** (frame plus occupant), mass ``m_p``, moment ``J_p`` about its centroid, which
+  lies at distance ``L`` from the axle; joined to the wheel by a pivot at the wheel centre.
+
+The hub motors act between the two: torque ``-2u`` on the wheel and ``+2u`` on the body
+(pymunk angles are counter-clockwise positive; a clockwise wheel torque drives the chair
+towards ``+x``). A horizontal disturbance ``F`` acts at the body's centre of mass.
+The wheel meets a static flat ground segment with Coulomb friction; rolling without slip
+is not imposed but emerges from the contact, and slip is measured.
+
+Sign conventions (checked in ``tests/test_contact.py``)::
+
+    y        = wheel-centre x position            ydot     = wheel velocity x
+    theta    = -body.angle                        thetadot = -body.angular_velocity
+    rolling  : wheel.angular_velocity = -ydot / r
+    slip     = wheel.velocity.x + wheel.angular_velocity * r   (contact-point speed, ground at rest)
+
+Notes
+-----
+* **Effective friction.** pymunk's default arbiter friction is the *product* of the two
+  shapes' coefficients (``Arbiter.friction`` docstring, Chipmunk ``cpArbiter``). The ground
+  has friction ``1.0`` (:data:`GROUND_FRICTION`) and the wheel ``mu``, so the contact uses
+  exactly ``mu`` (``1.0 * mu`` is exact in floating point).
+* **Solver.** pymunk integrates with symplectic Euler and resolves contact and joint by
+  sequential impulses; :class:`ContactSettings` documents the iteration count and the
+  collision slop (the default slop, 0.1, is meant for pixel units: it would let the wheel
+  sink up to 10 cm here).
+* **Torques each substep.** pymunk resets ``Body.force`` and ``Body.torque`` after every
+  ``Space.step``, so motor torques and the disturbance are re-applied before each substep.
+* The motor reaction torque on the body is physical and always present here; the paper's
+  reduced model omits it (``ModelOptions.body_reaction_torque``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Mapping
+
+import numpy as np
+import pymunk
+
+from hybridbalance.disturbances import Disturbance
+from hybridbalance.model import ModelOptions, Parameters
+
+__all__ = ["ContactSettings", "ContactPlant", "GROUND_FRICTION", "make_ground", "build"]
+
+GROUND_FRICTION = 1.0
+"""Friction coefficient of the ground shape; pymunk multiplies it by the other shape's."""
+
+_GROUND_HALF_LENGTH = 1.0e4
+"""Half-length of the ground segment (m): far beyond any run (80 N m for 10 s moves < 1 km)."""
+
+
+_INITIAL_PENETRATION = 1e-9
+"""Initial wheel-ground overlap (m) so contact is detected from the first substep."""
+
+
+@dataclass(frozen=True)
+class ContactSettings:
+    """Settings of the contact plant (config section ``contact``)."""
+
+    mu: float = 1.0
+    """Effective wheel-ground Coulomb friction coefficient (-). 1.0 = dry rubber on concrete
+    (pymunk's table), ample for balancing (traction mu (m_p + 2 m_w) g)."""
+    max_substep: float = 1e-3
+    """Largest physics substep (s); the brief's bound. Symplectic Euler is first order, so
+    the cross-validation error scales with it (0.015 deg at 1 ms, halving with the
+    substep: LQR from 10 deg, 3 s)."""
+    iterations: int = 50
+    """Sequential-impulse iterations per substep (pymunk default 10). The pivot couples
+    two bodies with a 25:1 mass ratio; 50 makes the result independent of the count to
+    below 1e-4 deg (tested) at ~1.5x the cost of 10."""
+    collision_slop: float = 1e-6
+    """Penetration allowed without positional correction (m). pymunk's default 0.1 is for
+    pixels; 1 um keeps the wheel centre at height r to ~1e-5 m."""
+    slip_threshold: float = 1e-3
+    """Contact-point speed above which the wheel counts as slipping (m/s). The sticking
+    contact's residual speed is below ~1e-6 m/s; 1 mm/s is still far below any slip that
+    matters for balance."""
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.mu) and self.mu >= 0):
+            raise ValueError(f"mu must be finite and >= 0, got {self.mu}")
+        if not (0 < self.max_substep <= 1e-3):
+            raise ValueError(f"max_substep must be in (0, 1e-3] s, got {self.max_substep}")
+        if not (1 <= int(self.iterations) <= 10000):
+            raise ValueError(f"iterations must be in [1, 10000], got {self.iterations}")
+        if not (0 <= self.collision_slop <= 1e-3):
+            raise ValueError(f"collision_slop must be in [0, 1e-3] m, got {self.collision_slop}")
+        if not (self.slip_threshold > 0):
+            raise ValueError(f"slip_threshold must be > 0 m/s, got {self.slip_threshold}")
+
+
+def make_ground(space: pymunk.Space, a=(-_GROUND_HALF_LENGTH, 0.0), b=(_GROUND_HALF_LENGTH, 0.0)) -> pymunk.Segment:
+    """Add a static ground segment from ``a`` to ``b`` (m) with :data:`GROUND_FRICTION`, no bounce.
+
+    Any shape with friction ``mu`` touching it has effective friction exactly ``mu``.
+    """
+    ground = pymunk.Segment(space.static_body, a, b, 0.0)
+    ground.friction = GROUND_FRICTION
+    ground.elasticity = 0.0
+    space.add(ground)
+    return ground
+
+
+@dataclass
+class ContactPlant:
+    """Wheel-ground rigid-body plant (pymunk) with the plant interface of :mod:`~hybridbalance.plants.base`.
+
+    Parameters
+    ----------
+    params : Parameters
+        Table 1 parameters (masses, inertias, ``r``, ``L``, ``g``).
+    mu : float
+        Effective Coulomb friction coefficient wheel-ground.
+    max_substep, iterations, collision_slop, slip_threshold
+        See :class:`ContactSettings`.
+    """
+
+    params: Parameters
+    mu: float = 1.0
+    max_substep: float = 1e-3
+    iterations: int = 50
+    collision_slop: float = 1e-6
+    slip_threshold: float = 1e-3
+    name: str = "contact"
+    settings: ContactSettings = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.settings = ContactSettings(self.mu, self.max_substep, int(self.iterations),
+                                        self.collision_slop, self.slip_threshold)
+        self.t = 0.0
+        self.state = np.zeros(4)
+        self.reset(np.zeros(4))
+
+    # -- construction -------------------------------------------------------------------
+    def reset(self, x0, t0: float = 0.0) -> None:
+        """Build a fresh space with the bodies placed for ``x0 = (y, theta, ydot, thetadot)``.
+
+        The wheel touches the ground exactly (centre at height ``r``) and rolls:
+        ``wheel.angular_velocity = -ydot / r``. The body's centre of mass is at
+        ``(y + L sin theta, r + L cos theta)`` with velocity
+        ``(ydot + L cos(theta) thetadot, -L sin(theta) thetadot)``.
+        """
+        p = self.params
+        y, th, yd, thd = (float(v) for v in np.asarray(x0, float).reshape(4))
+        space = pymunk.Space()
+        space.gravity = (0.0, -p.g)
+        space.iterations = int(self.settings.iterations)
+        space.collision_slop = self.settings.collision_slop
+        space.damping = 1.0  # no velocity damping
+        self.ground = make_ground(space)
+
+        wheel = pymunk.Body(2.0 * p.m_w, 2.0 * p.J_w)
+        # a hair of penetration so the contact exists in the very first substep (pymunk
+        # generates no contact at exactly zero distance, and the first substep would spin
+        # a wheel in the air)
+        wheel.position = (y, p.r - _INITIAL_PENETRATION)
+        wheel.velocity = (yd, 0.0)
+        wheel.angular_velocity = -yd / p.r
+        wheel_shape = pymunk.Circle(wheel, p.r)
+        wheel_shape.friction = self.settings.mu  # x GROUND_FRICTION = mu
+        wheel_shape.elasticity = 0.0
+
+        body = pymunk.Body(p.m_p, p.J_p)  # no shape: it never touches the ground or the wheel
+        body.position = (y + p.L * math.sin(th), p.r + p.L * math.cos(th))
+        body.angle = -th
+        body.velocity = (yd + p.L * math.cos(th) * thd, -p.L * math.sin(th) * thd)
+        body.angular_velocity = -thd
+
+        pivot = pymunk.PivotJoint(wheel, body, (0.0, 0.0), (0.0, -p.L))
+        space.add(wheel, wheel_shape, body, pivot)
+
+        self.space, self.wheel, self.body, self.wheel_shape, self.pivot = space, wheel, body, wheel_shape, pivot
+        self._wheel_angle0 = wheel.angle
+        self._y0 = y
+        self.t = float(t0)
+        self._substeps = 0
+        self._slip_substeps = 0
+        self._slip_time = 0.0
+        self._max_motor_speed = abs(wheel.angular_velocity - body.angular_velocity)
+        self._max_slip = 0.0
+        self._normal_force = (p.m_p + 2.0 * p.m_w) * p.g  # static value until the first step
+        self._friction_force = 0.0
+        self._friction_ratio = 0.0
+        self.state = self._read_state()
+
+    # -- read-out -------------------------------------------------------------------------
+    def _read_state(self) -> np.ndarray:
+        w, b = self.wheel, self.body
+        return np.array([w.position.x, -b.angle, w.velocity.x, -b.angular_velocity])
+
+    def slip_speed(self) -> float:
+        """Wheel contact-point speed relative to the (resting) ground, ``v_x + omega r`` (m/s)."""
+        return self.wheel.velocity.x + self.wheel.angular_velocity * self.params.r
+
+    def slip_distance(self) -> float:
+        """Wheel-ground offset: axle travel minus rolled distance, ``y - y0 + r (phi - phi0)`` (m)."""
+        return (self.wheel.position.x - self._y0) + self.params.r * (self.wheel.angle - self._wheel_angle0)
+
+    def mechanical_energy(self) -> float:
+        """Kinetic plus gravitational energy of both bodies from pymunk's own state (J)."""
+        # computed here: pymunk's Body.kinetic_energy is m v^2 + I w^2 (Chipmunk omits the 1/2)
+        energy = 0.0
+        for b in (self.wheel, self.body):
+            v = b.velocity
+            energy += 0.5 * b.mass * (v.x * v.x + v.y * v.y) + 0.5 * b.moment * b.angular_velocity**2
+            energy += b.mass * self.params.g * b.position.y
+        return energy
+
+    def _contact_forces(self, h: float) -> None:
+        normal, tangential = [0.0], [0.0]
+
+        def collect(arbiter: pymunk.Arbiter) -> None:
+            j = arbiter.total_impulse  # impulse of the last step; only the sign-free magnitudes are used
+            n = arbiter.normal
+            jn = j.dot(n)
+            normal[0] += abs(jn)
+            tangential[0] += abs(j.dot(n.perpendicular()))
+
+        self.wheel.each_arbiter(collect)
+        self._normal_force = normal[0] / h
+        self._friction_force = tangential[0] / h
+        self._friction_ratio = (self._friction_force / (self.settings.mu * self._normal_force)
+                                if self.settings.mu > 0 and self._normal_force > 0 else 0.0)
+
+    # -- stepping -------------------------------------------------------------------------
+    def make_step(self, u: float, dt: float, disturbance: Disturbance) -> np.ndarray:
+        """Advance by ``dt`` with the single-wheel torque ``u`` held; substeps <= ``max_substep``.
+
+        The interval is split at the disturbance's jump times, as in the ODE plant.
+        """
+        t0, t1 = self.t, self.t + dt
+        cuts = [t0] + sorted(b for b in disturbance.breakpoints() if t0 < b < t1) + [t1]
+        tau = 2.0 * float(u)
+        thr = self.settings.slip_threshold
+        wheel, body, space = self.wheel, self.body, self.space
+        h = self.settings.max_substep
+        for a, b in zip(cuts[:-1], cuts[1:]):
+            n = max(1, math.ceil((b - a) / self.settings.max_substep - 1e-9))
+            h = (b - a) / n
+            F = float(disturbance.force(0.5 * (a + b)))
+            for _ in range(n):
+                # pymunk clears force and torque after each step: apply them every substep
+                wheel.torque = -tau
+                body.torque = tau
+                body.force = (F, 0.0)  # world frame, at the centre of gravity
+                space.step(h)
+                s = abs(self.slip_speed())
+                if s > self._max_slip:
+                    self._max_slip = s
+                if s > thr:
+                    self._slip_substeps += 1
+                    self._slip_time += h
+                w = abs(wheel.angular_velocity - body.angular_velocity)
+                if w > self._max_motor_speed:
+                    self._max_motor_speed = w
+            self._substeps += n
+        self._contact_forces(h)
+        self.t = t1
+        self.state = self._read_state()
+        return self.state.copy()
+
+    def step_info(self) -> dict[str, float]:
+        """Per-sample contact diagnostics (at the end of the sample).
+
+        ``slip_speed`` (m/s), ``slip_distance`` (m), ``normal_force`` (N) and
+        ``friction_force`` (N, magnitude) of the last substep, and ``friction_ratio``
+        = friction / (mu N) (1 = at the Coulomb limit).
+        """
+        return {
+            "slip_speed": self.slip_speed(),
+            "slip_distance": self.slip_distance(),
+            "normal_force": self._normal_force,
+            "friction_force": self._friction_force,
+            "friction_ratio": self._friction_ratio,
+        }
+
+    def statistics(self) -> dict[str, Any]:
+        """Run totals: substeps, maximum |slip| (m/s), time slipping (s), final wheel-ground offset (m),
+        maximum motor speed ``|omega_wheel - omega_body|`` (rad/s; the model has no speed limit)."""
+        return {
+            "plant": self.name,
+            "mu": self.settings.mu,
+            "substeps": self._substeps,
+            "max_abs_slip_speed": self._max_slip,
+            "slip_substeps": self._slip_substeps,
+            "slip_time_s": self._slip_time,
+            "slip_threshold": self.settings.slip_threshold,
+            "final_slip_distance": self.slip_distance(),
+            "max_motor_speed": self._max_motor_speed,
+        }
+
+
+def build(params: Parameters, options: ModelOptions, cfg: Mapping[str, Any]) -> ContactPlant:
+    """Factory for :func:`hybridbalance.plants.make_plant`, reading ``cfg['contact']``.
+
+    ``options`` (the reduced model's switches) do not apply: the rigid-body plant always
+    has the physical motor reaction torque. Keys: see :class:`ContactSettings`.
+    """
+    from hybridbalance.config import settings_from_mapping
+
+    s = settings_from_mapping(ContactSettings, cfg.get("contact", {}), "contact")
+    return ContactPlant(params, s.mu, s.max_substep, s.iterations, s.collision_slop, s.slip_threshold)

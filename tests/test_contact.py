@@ -1,0 +1,254 @@
+"""Tests of the pymunk contact plant: contact physics, signs, and cross-validation with the ODE plant."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pymunk
+import pytest
+
+from hybridbalance.config import ConfigError
+from hybridbalance.controllers.lqr import LQRController
+from hybridbalance.disturbances import NoDisturbance, StepDisturbance
+from hybridbalance.model import ModelOptions, Parameters
+from hybridbalance.plants.contact import GROUND_FRICTION, ContactPlant, ContactSettings, build, make_ground
+from hybridbalance.plants.ode import ODEPlant
+from hybridbalance.simulate import simulate
+
+P = Parameters()
+NONE = NoDisturbance()
+RTOL_ONE_SAMPLE = 2e-3  # measured <= 1e-3: the remaining O(h^2) and joint-solver error
+
+
+# -- pymunk behaviour the plant relies on --------------------------------------------------
+
+def test_pymunk_clears_applied_force_and_torque_after_each_step():
+    # the reason ContactPlant re-applies motor torques and the disturbance every substep
+    space = pymunk.Space()
+    body = pymunk.Body(1.0, 1.0)
+    space.add(body)
+    body.torque = 3.0
+    body.force = (2.0, 0.0)
+    space.step(1e-3)
+    assert body.torque == 0.0 and tuple(body.force) == (0.0, 0.0)
+    assert body.angular_velocity == pytest.approx(3e-3) and body.velocity.x == pytest.approx(2e-3)
+
+
+@pytest.mark.parametrize("mu", [0.03, 0.1, 0.3, 1.0])
+def test_contact_friction_is_exactly_mu(mu):
+    plant = ContactPlant(P, mu)
+    plant.make_step(0.0, 0.01, NONE)
+    frictions = []
+    plant.wheel.each_arbiter(lambda arb: frictions.append(arb.friction))
+    assert frictions == [mu]  # one contact, friction GROUND_FRICTION * mu == mu exactly
+    assert GROUND_FRICTION == 1.0
+
+
+def _block_on_slope(alpha, mu, duration=1.0, h=1e-3):
+    """A box on a ``make_ground`` slope of angle ``alpha``: distance slid along the slope."""
+    space = pymunk.Space()
+    space.gravity = (0.0, -9.81)
+    space.iterations = 50
+    space.collision_slop = 1e-6
+    d = (math.cos(alpha), -math.sin(alpha))  # down-slope
+    make_ground(space, (-10 * d[0], -10 * d[1]), (10 * d[0], 10 * d[1]))
+    block = pymunk.Body(1.0, float("inf"))  # no tipping: a pure sliding test
+    side = 0.1
+    shape = pymunk.Poly.create_box(block, (side, side))
+    shape.friction = mu
+    shape.elasticity = 0.0
+    block.angle = -alpha
+    nrm = (math.sin(alpha), math.cos(alpha))
+    block.position = (nrm[0] * (side / 2 - 1e-9), nrm[1] * (side / 2 - 1e-9))
+    space.add(block, shape)
+    p0 = block.position
+    n = int(round(duration / h))
+    for _ in range(n):
+        space.step(h)
+    disp = block.position - p0
+    return disp.x * d[0] + disp.y * d[1]
+
+
+def test_block_slides_with_coulomb_acceleration():
+    alpha, mu, T = math.radians(30), 0.3, 1.0
+    a_expected = 9.81 * (math.sin(alpha) - mu * math.cos(alpha))
+    s = _block_on_slope(alpha, mu, T)
+    assert 2 * s / T**2 == pytest.approx(a_expected, rel=5e-3)
+
+
+def test_block_sticks_when_tan_alpha_below_mu():
+    alpha, mu = math.radians(20), 0.5
+    assert math.tan(alpha) < mu
+    assert abs(_block_on_slope(alpha, mu, 1.0)) < 1e-4
+    # just past the limit it slides
+    assert _block_on_slope(math.radians(28), 0.5, 1.0) > 0.1
+
+
+# -- placement, signs, interface -------------------------------------------------------------
+
+@pytest.mark.parametrize("x0", [[0.0, 0.0, 0.0, 0.0], [0.3, 0.2, -0.5, 1.1], [-1.0, -0.6, 1.5, -0.4]])
+def test_reset_places_bodies_for_the_state(x0):
+    plant = ContactPlant(P, 1.0)
+    plant.reset(x0)
+    np.testing.assert_allclose(plant.state, x0, atol=1e-12)
+    assert plant.wheel.position.y == pytest.approx(P.r, abs=1e-8)  # sits on the ground
+    assert plant.wheel.angular_velocity == pytest.approx(-x0[2] / P.r)  # rolling, CCW positive
+    assert plant.slip_speed() == pytest.approx(0.0, abs=1e-12)
+    # centre of mass ahead of the axle in +x for theta > 0, at distance L
+    dx = plant.body.position - plant.wheel.position
+    assert dx.x == pytest.approx(P.L * math.sin(x0[1]), abs=1e-8)
+    assert dx.y == pytest.approx(P.L * math.cos(x0[1]), abs=1e-8)
+    assert plant.step_info()["slip_speed"] == pytest.approx(0.0, abs=1e-12)
+
+
+def test_wheel_does_not_sink_or_drop():
+    plant = ContactPlant(P, 1.0)
+    plant.reset([0.0, 0.0, 0.0, 0.0])
+    heights = []
+    for _ in range(100):
+        plant.make_step(0.0, 0.01, NONE)
+        heights.append(plant.wheel.position.y)
+    assert max(abs(h - P.r) for h in heights) < 1e-5
+    assert abs(plant.state[1]) < 1e-9  # upright equilibrium holds
+    assert plant.step_info()["normal_force"] == pytest.approx((P.m_p + 2 * P.m_w) * P.g, rel=1e-3)
+
+
+@pytest.mark.parametrize("x0,u,F", [
+    ([0.0, 0.0, 0.0, 0.0], 10.0, 0.0),
+    ([0.0, 0.0, 0.0, 0.0], 0.0, 50.0),
+    ([0.2, 0.15, 0.4, -0.3], -8.0, 0.0),
+    ([0.0, -0.1, -0.2, 0.5], 5.0, -30.0),
+])
+def test_one_sample_matches_physical_reduced_model(x0, u, F):
+    """Signs and magnitudes of (y, theta, ydot, thetadot) over 10 ms agree with Eq. 31 plus
+    the reaction torque; first-order integration error only (O(h) with h = 1 ms)."""
+    dist = StepDisturbance(F, 0.0) if F else NONE
+    c = ContactPlant(P, 1.0)
+    c.reset(x0)
+    o = ODEPlant(P, ModelOptions(body_reaction_torque=True))
+    o.reset(x0)
+    dc = c.make_step(u, 0.01, dist) - np.asarray(x0)
+    do = o.make_step(u, 0.01, dist) - np.asarray(x0)
+    # pymunk moves positions with the velocity of the previous substep (positions first,
+    # then velocities), so over the sample its positions trail by h/2 times the velocity change
+    h = c.settings.max_substep
+    do[:2] -= 0.5 * h * do[2:]
+    np.testing.assert_allclose(dc, do, rtol=RTOL_ONE_SAMPLE, atol=1e-7)
+    if u:
+        # the paper's form (no reaction torque) misses the accelerations by > 15 %
+        p = ODEPlant(P, ModelOptions(body_reaction_torque=False))
+        p.reset(x0)
+        dp = p.make_step(u, 0.01, dist) - np.asarray(x0)
+        assert np.max(np.abs(dp[2:] - dc[2:]) / np.abs(dc[2:])) > 0.15
+    assert c.statistics()["max_abs_slip_speed"] < c.settings.slip_threshold
+
+
+def test_passive_motion_converges_to_reduced_model():
+    """u = 0 (both ODE options coincide): the difference to the reduced model is the first-order
+    error of pymunk's symplectic Euler, halving with the substep and extrapolating to zero.
+    So the masses and inertias (M11 with 2 J_w / r^2, Eq. 28) enter identically."""
+    x0 = [0.0, math.radians(2.0), 0.0, 0.0]
+    ode = ODEPlant(P)
+    ode.reset(x0)
+    for _ in range(50):
+        x_ode = ode.make_step(0.0, 0.01, NONE)
+    errors = []
+    for h in (1e-3, 5e-4):
+        c = ContactPlant(P, 1.0, max_substep=h)
+        c.reset(x0)
+        for _ in range(50):
+            x_c = c.make_step(0.0, 0.01, NONE)
+        errors.append(math.degrees(x_c[1] - x_ode[1]))
+    assert 1.8 < errors[0] / errors[1] < 2.2
+    assert abs(2 * errors[1] - errors[0]) < 1e-3  # Richardson-extrapolated difference (deg)
+
+
+# -- cross-validation with the ODE plant under LQR --------------------------------------------
+
+def _lqr_runs():
+    x0 = [0.0, math.radians(10.0), 0.0, 0.0]
+    ctrl = LQRController(P, 80.0)
+    contact = ContactPlant(P, 1.0)
+    rc = simulate(ctrl, contact, x0, 3.0, 0.01)
+    ro = {opt: simulate(ctrl, ODEPlant(P, ModelOptions(body_reaction_torque=opt)), x0, 3.0, 0.01)
+          for opt in (False, True)}
+    return rc, ro, contact
+
+
+def test_contact_plant_agrees_with_reduced_model_with_reaction_torque():
+    """Issue 5: mu = 1, LQR (u_max 80 N m, 10 ms) from 10 deg for 3 s agree within 0.05 deg.
+
+    The matching reduced model is the one with the motors' reaction torque -2u on the body
+    (measured 0.015 deg at 1 ms substeps, the symplectic-Euler error); the paper's form
+    (Eqs. 28-31, torque on the wheels only) differs by 1.34 deg."""
+    rc, ro, contact = _lqr_runs()
+    assert rc.outcome == ro[True].outcome == "completed"
+    dev_physical = np.degrees(np.max(np.abs(rc.theta - ro[True].theta)))
+    dev_paper = np.degrees(np.max(np.abs(rc.theta - ro[False].theta)))
+    assert dev_physical < 0.05
+    assert dev_paper > 0.5  # the paper's form is a different plant
+    assert dev_paper > 20 * dev_physical
+    # ample friction: the wheel rolls throughout
+    assert contact.statistics()["slip_substeps"] == 0
+    assert np.max(np.abs(rc.extra["slip_speed"])) < contact.settings.slip_threshold
+    assert np.max(rc.extra["friction_ratio"]) < 1.0
+
+
+@pytest.mark.parametrize("mu", [1.0, 0.0])
+def test_energy_is_conserved_without_input(mu):
+    """u = 0 and no friction loss (rolling contact, or frictionless sliding): kinetic plus
+    potential energy constant while the body falls from 1 deg to ~70 deg in 1 s."""
+    drifts = []
+    for h in (1e-3, 5e-4):
+        c = ContactPlant(P, mu, max_substep=h)
+        c.reset([0.0, math.radians(1.0), 0.0, 0.0])
+        e0 = c.mechanical_energy()
+        drift = 0.0
+        for _ in range(100):
+            c.make_step(0.0, 0.01, NONE)
+            drift = max(drift, abs(c.mechanical_energy() - e0))
+        drifts.append(drift)
+    # the residual is the first-order integration error (halves with the substep), not a leak
+    assert 1.8 < drifts[0] / drifts[1] < 2.2
+    kinetic = sum(0.5 * b.mass * b.velocity.dot(b.velocity) + 0.5 * b.moment * b.angular_velocity**2
+                  for b in (c.wheel, c.body))
+    assert math.degrees(c.state[1]) > 60.0
+    assert kinetic > 100.0  # J converted from potential energy
+    assert max(drifts) < 5e-3 * kinetic  # measured 0.34 % at 1 ms, 0.17 % at 0.5 ms
+    if mu == 0.0:
+        # no horizontal external force: horizontal momentum stays zero, the wheel never spins
+        px = c.wheel.mass * c.wheel.velocity.x + c.body.mass * c.body.velocity.x
+        assert abs(px) < 1e-8
+        assert abs(c.wheel.angular_velocity) < 1e-12
+    else:
+        assert c.statistics()["slip_substeps"] == 0
+
+
+@pytest.mark.parametrize("mu", [0.03, 0.10])
+def test_low_friction_slip_is_detected(mu):
+    ctrl = LQRController(P, 80.0)
+    plant = ContactPlant(P, mu)
+    rec = simulate(ctrl, plant, [0.0, math.radians(10.0), 0.0, 0.0], 2.0, 0.01)
+    st = plant.statistics()
+    assert st["slip_substeps"] > 0 and st["slip_time_s"] > 0.01
+    assert st["max_abs_slip_speed"] > 100 * st["slip_threshold"]
+    assert abs(st["final_slip_distance"]) > 1e-2
+    assert np.max(np.abs(rec.extra["slip_speed"])) > st["slip_threshold"]
+    assert np.max(rec.extra["friction_ratio"]) == pytest.approx(1.0, abs=1e-6)  # at the Coulomb limit
+
+
+def test_build_reads_contact_section():
+    plant = build(P, ModelOptions(), {"contact": {"mu": 0.1, "iterations": 20, "slip_threshold": 0.01}})
+    assert plant.name == "contact"
+    assert plant.settings == ContactSettings(mu=0.1, iterations=20, slip_threshold=0.01)
+    assert build(P, ModelOptions(), {}).settings == ContactSettings()
+    with pytest.raises(ConfigError, match="contact.*friction"):
+        build(P, ModelOptions(), {"contact": {"friction": 0.1}})
+
+
+@pytest.mark.parametrize("kwargs", [{"mu": -0.1}, {"max_substep": 2e-3}, {"iterations": 0},
+                                    {"collision_slop": 0.1}, {"slip_threshold": 0.0}])
+def test_settings_reject_bad_values(kwargs):
+    with pytest.raises(ValueError):
+        ContactSettings(**kwargs)
