@@ -75,16 +75,17 @@ class ContactSettings:
     the cross-validation error scales with it (0.015 deg at 1 ms, halving with the
     substep: LQR from 10 deg, 3 s)."""
     iterations: int = 50
-    """Sequential-impulse iterations per substep (pymunk default 10). The pivot couples
-    two bodies with a 25:1 mass ratio; 50 makes the result independent of the count to
-    below 1e-4 deg (tested) at ~1.5x the cost of 10."""
+    """Sequential-impulse iterations per substep (pymunk default 10). Measured on the
+    10 deg LQR cross-validation: the residual slip speed of the sticking contact is
+    5e-4 m/s at 10, 5e-6 m/s at 50, 7e-11 m/s at 200 iterations, and pitch changes by
+    < 1e-5 deg from 50 to 200; a 3 s run still takes ~0.05 s."""
     collision_slop: float = 1e-6
     """Penetration allowed without positional correction (m). pymunk's default 0.1 is for
     pixels; 1 um keeps the wheel centre at height r to ~1e-5 m."""
     slip_threshold: float = 1e-3
-    """Contact-point speed above which the wheel counts as slipping (m/s). The sticking
-    contact's residual speed is below ~1e-6 m/s; 1 mm/s is still far below any slip that
-    matters for balance."""
+    """Contact-point speed above which the wheel counts as slipping (m/s). 200 times the
+    sticking contact's residual speed at 50 iterations (5e-6 m/s), and far below any slip
+    that matters for balance (low-friction runs slip at 1-400 m/s)."""
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.mu) and self.mu >= 0):
