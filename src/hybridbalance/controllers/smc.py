@@ -56,7 +56,9 @@ normalised over the admissible set) wins. Result: poles (-1, -2, -3) 1/s, k = 50
 phi = 0.5 rad/s, q = 5 1/s, mean J5 = 0.00898, settling times 1.41/1.47/1.54 s at
 15/25/35 deg. The ten best candidates all share the poles (-1, -2, -3) and lie within
 0.0013 of each other in mean J5 (k, phi, q matter little once the reaching phase is
-fast); faster pole sets settle more slowly in theta (a larger wheel excursion first).
+fast). Poles (-1, -3, -6) give a shorter mean settling time (1.34 s) but larger
+steady-state indices (best mean J5 0.0146); slower (0.5 1/s) or uniformly faster
+(>= 1.5 1/s) sets score mean J5 >= 0.0164.
 """
 
 from __future__ import annotations
