@@ -1,0 +1,106 @@
+"""Large-angle comparison (Sect. 4.3.1, Table 5) and SMC benchmark (Sect. 4.3.2, Tables 6-7).
+
+Every case is one controller released at rest from one initial angle on the nominal
+ODE plant; the same saved run serves every table that needs it (the hybrid runs at 35,
+40 and 45 deg appear in Table 5 and in Table 7).
+
+Recoverability (Table 7)
+------------------------
+A run is **stable** when it completed the full simulated time without overturning
+(``|theta| < overturn angle``) *and* has settled: ``|theta|`` entered the tolerance band
+(``metrics.tolerance_fraction`` x initial angle, 5 %) and stayed in it to the end of the
+run. Otherwise it is **failed** (overturned, or still outside the band at the end).
+
+Config: ``studies.large_angle`` and ``studies.smc_benchmark`` (``initial_angles_deg``,
+``controllers``, ``duration`` s).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import pandas as pd
+
+from hybridbalance.metrics import NOT_SETTLED
+from hybridbalance.studies.cases import Case, case_indices, load_run, run_and_save
+from hybridbalance.studies.threshold import metric_settings
+
+__all__ = ["ANGLE_DEFAULTS", "angle_case", "run_angle_case", "large_angle_table", "smc_table",
+           "recoverability_table", "write_large_angle_table", "write_smc_tables", "is_stable"]
+
+ANGLE_DEFAULTS: dict[str, Any] = {"duration": 10.0}
+
+TABLE5_COLUMNS = ["initial_angle_deg", "controller", "settling_time_s", "steady_state_error_deg",
+                  "steady_state_sd_deg", "max_steady_state_deviation_deg", "drift_rate_deg_s", "outcome"]
+TABLE6_COLUMNS = ["initial_angle_deg", "maximum_angle_deg", "settling_time_s", "steady_state_error_deg",
+                  "steady_state_sd_deg", "max_steady_state_deviation_deg", "drift_rate_deg_s",
+                  "tolerance_band_deg", "outcome"]
+
+
+def angle_case(controller: str, theta0_deg: float, duration: float) -> Case:
+    """``controller`` released at rest from ``theta0_deg`` (deg) for ``duration`` (s)."""
+    return Case(controller=controller, theta0_deg=float(theta0_deg), duration=float(duration),
+                label=f"{controller} from {theta0_deg:g} deg")
+
+
+def run_angle_case(cfg: Mapping[str, Any], controller: str, theta0_deg: float, duration: float,
+                   csv_path: str | Path, meta_path: str | Path) -> None:
+    """Run and save one initial-angle case."""
+    run_and_save(angle_case(controller, theta0_deg, duration), cfg, csv_path, meta_path)
+
+
+def is_stable(row: Mapping[str, Any]) -> bool:
+    """The Table 7 criterion (module docstring) on a :func:`case_indices` row."""
+    return row["outcome"] == "completed" and row["settling_time_s"] != NOT_SETTLED
+
+
+def _rows(run_files: Sequence[tuple[str | Path, str | Path]], cfg: Mapping[str, Any]) -> list[dict[str, Any]]:
+    settings = metric_settings(cfg)
+    rows = []
+    for csv_path, meta_path in run_files:
+        record, case = load_run(csv_path, meta_path)
+        rows.append({"initial_angle_deg": case.theta0_deg, "controller": case.controller,
+                     **case_indices(record, case, settings)})
+    return rows
+
+
+def large_angle_table(run_files: Sequence[tuple[str | Path, str | Path]], cfg: Mapping[str, Any]) -> pd.DataFrame:
+    """Table 5: indices per (initial angle, controller), sorted as the paper prints them."""
+    df = pd.DataFrame(_rows(run_files, cfg))[TABLE5_COLUMNS]
+    return df.sort_values(["initial_angle_deg", "controller"], kind="stable").reset_index(drop=True)
+
+
+def smc_table(run_files: Sequence[tuple[str | Path, str | Path]], cfg: Mapping[str, Any]) -> pd.DataFrame:
+    """Table 6: the SMC's indices per initial angle, with maximum angle and tolerance band."""
+    df = pd.DataFrame(_rows(run_files, cfg))
+    return df[TABLE6_COLUMNS].sort_values("initial_angle_deg", kind="stable").reset_index(drop=True)
+
+
+def recoverability_table(run_files: Sequence[tuple[str | Path, str | Path]], cfg: Mapping[str, Any],
+                         controllers: Sequence[str]) -> pd.DataFrame:
+    """Table 7: ``controller, initial_angle_deg, outcome`` ('stable'/'failed'), with the reason."""
+    rows = []
+    for r in _rows(run_files, cfg):
+        stable = is_stable(r)
+        reason = "settled in band" if stable else ("overturned" if r["outcome"] != "completed" else "not settled")
+        rows.append({"controller": r["controller"], "initial_angle_deg": r["initial_angle_deg"],
+                     "outcome": "stable" if stable else "failed", "reason": reason})
+    df = pd.DataFrame(rows)
+    order = {c: i for i, c in enumerate(controllers)}
+    df["_o"] = df["controller"].map(order)
+    return df.sort_values(["_o", "initial_angle_deg"], kind="stable").drop(columns="_o").reset_index(drop=True)
+
+
+def write_large_angle_table(run_files, cfg: Mapping[str, Any], table5_csv: str | Path) -> None:
+    """Write Table 5 from the saved runs."""
+    Path(table5_csv).parent.mkdir(parents=True, exist_ok=True)
+    large_angle_table(run_files, cfg).to_csv(table5_csv, index=False, float_format="%.6g")
+
+
+def write_smc_tables(smc_files, recoverability_files, cfg: Mapping[str, Any], controllers: Sequence[str],
+                     table6_csv: str | Path, table7_csv: str | Path) -> None:
+    """Write Table 6 (SMC runs) and Table 7 (SMC and hybrid runs)."""
+    Path(table6_csv).parent.mkdir(parents=True, exist_ok=True)
+    smc_table(smc_files, cfg).to_csv(table6_csv, index=False, float_format="%.6g")
+    recoverability_table(recoverability_files, cfg, controllers).to_csv(table7_csv, index=False, float_format="%.6g")

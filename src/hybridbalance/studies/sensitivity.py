@@ -1,0 +1,117 @@
+"""One-factor-at-a-time sensitivity of the optimal threshold, Sect. 3.4.3 (Table 4, Eq. 45).
+
+For each factor on ``m_p`` (Eq. 44, ``rho_m = m_p / m_p0``) and on ``L``, the hybrid run of
+:func:`hybridbalance.studies.threshold.run_threshold_case` is repeated for every candidate
+of the local scan (0.08-0.12 rad in 0.01 steps); ``J5`` is normalised over the candidates
+of that factor and its minimum is the factor's optimal threshold. The mass rows are
+fitted with the straight line of Eq. 45, ``theta_sw,opt = a + b rho_m``.
+
+Config: ``studies.sensitivity`` (``factors``, ``candidates`` rad,
+``controller_knows_parameters``); initial angle and duration are those of the threshold
+sweep, so the nominal (factor 1.0) runs are the sweep's own runs.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+
+from hybridbalance.studies.threshold import five_index_table, indices_table, metric_settings
+
+__all__ = ["SENSITIVITY_DEFAULTS", "sensitivity_table", "mass_threshold_fit", "write_sensitivity_tables", "remark"]
+
+SENSITIVITY_DEFAULTS: dict[str, Any] = {
+    "factors": [0.8, 0.9, 1.0, 1.1, 1.2],
+    "candidates": [0.08, 0.09, 0.10, 0.11, 0.12],
+    "controller_knows_parameters": True,
+}
+"""Defaults of ``studies.sensitivity`` (the schema documents them and the reasons)."""
+
+
+def remark(factor: float, optimum: float, candidates: Sequence[float]) -> str:
+    """Table 4's remark column: 'nominal', 'upper boundary', 'lower boundary' or ''.
+
+    The paper also writes 'lower candidate' once for the lower boundary; we use one word
+    for one fact.
+    """
+    if abs(factor - 1.0) < 1e-12:
+        return "nominal"
+    if abs(optimum - max(candidates)) < 1e-12:
+        return "upper boundary"
+    if abs(optimum - min(candidates)) < 1e-12:
+        return "lower boundary"
+    return ""
+
+
+def sensitivity_table(runs: Mapping[tuple[str, float], Sequence[tuple[str | Path, str | Path]]],
+                      cfg: Mapping[str, Any]) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Table 4 and the long table of every candidate's ``J5``.
+
+    Parameters
+    ----------
+    runs : mapping
+        ``(parameter, factor) -> [(csv, json), ...]`` with ``parameter`` in {'m_p', 'L'},
+        one saved run per candidate threshold.
+
+    Returns
+    -------
+    table4 : DataFrame
+        ``parameter, factor, optimal_threshold_rad, five_index_cost, remark, outcome``
+        (``outcome`` 'completed' when at least one candidate completed, else 'failed').
+    candidates : DataFrame
+        ``parameter, factor, threshold_rad, <indices>, outcome, five_index_cost, selected``.
+    """
+    settings = metric_settings(cfg)
+    rows, long = [], []
+    for (parameter, factor), files in runs.items():
+        t2 = indices_table(files, settings)
+        t3 = five_index_table(t2, settings)
+        both = t2.assign(five_index_cost=t3["five_index_cost"], selected=t3["selected"])
+        long.append(both.assign(parameter=parameter, factor=float(factor)))
+        cands = t2["threshold_rad"].tolist()
+        if t3["selected"].any():
+            best = t3[t3["selected"]].iloc[0]
+            opt, cost, outcome = float(best["threshold_rad"]), float(best["five_index_cost"]), "completed"
+            rem = remark(float(factor), opt, cands)
+        else:
+            opt, cost, outcome, rem = "failed", "failed", "failed", "all candidates failed"
+        rows.append({"parameter": parameter, "factor": float(factor), "optimal_threshold_rad": opt,
+                     "five_index_cost": cost, "remark": rem, "outcome": outcome})
+    candidates = pd.concat(long, ignore_index=True)
+    candidates = candidates[["parameter", "factor", *[c for c in candidates.columns if c not in ("parameter", "factor")]]]
+    return pd.DataFrame(rows), candidates
+
+
+def mass_threshold_fit(table4: pd.DataFrame) -> pd.DataFrame:
+    """Least-squares line of the optimal threshold against ``rho_m`` (Eq. 45) over the mass rows.
+
+    Returns one row ``intercept_rad, slope_rad, r_squared, n_points``. ``R^2 = 1 - SS_res /
+    SS_tot``; when every optimum is the same (``SS_tot = 0``) R^2 is undefined and is
+    written as the string 'undefined (constant optimum)', never NaN. Failed factors are
+    left out of the fit.
+    """
+    m = table4[(table4["parameter"] == "m_p") & (table4["outcome"] == "completed")]
+    x = m["factor"].to_numpy(float)
+    y = m["optimal_threshold_rad"].to_numpy(float)
+    if x.size < 2:
+        raise ValueError(f"Eq. 45 fit needs at least two completed mass factors, got {x.size}")
+    slope, intercept = np.polyfit(x, y, 1)
+    resid = y - (intercept + slope * x)
+    ss_tot = float(np.sum((y - y.mean()) ** 2))
+    r2: Any = 1.0 - float(np.sum(resid**2)) / ss_tot if ss_tot > 0 else "undefined (constant optimum)"
+    return pd.DataFrame([{"intercept_rad": float(intercept), "slope_rad": float(slope), "r_squared": r2,
+                          "n_points": int(x.size)}])
+
+
+def write_sensitivity_tables(runs: Mapping[tuple[str, float], Sequence[tuple[str | Path, str | Path]]],
+                             cfg: Mapping[str, Any], table4_csv: str | Path, candidates_csv: str | Path,
+                             fit_csv: str | Path) -> None:
+    """Write Table 4, every candidate's J5, and the Eq. 45 fit."""
+    table4, candidates = sensitivity_table(runs, cfg)
+    fit = mass_threshold_fit(table4)
+    for path, df in ((table4_csv, table4), (candidates_csv, candidates), (fit_csv, fit)):
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+        df.to_csv(path, index=False, float_format="%.6g")

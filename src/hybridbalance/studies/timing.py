@@ -1,0 +1,77 @@
+"""Computation time of NMPC alone and of the hybrid, Sect. 4.3.4 (Table B1).
+
+The same scenario is run ``trials`` times with each controller; the measured quantity is
+the wall time of the closed loop (controller and plant, excluding the one-off problem
+construction), as the paper's "computation time" of a run. The number of NMPC solves per
+run (samples in which the NMPC produced the input) shows where the saving comes from.
+
+These are the only outputs of the pipeline that differ between two identical runs.
+Each trial should run alone on the machine (the workflow gives the rule all cores).
+
+Config: ``studies.timing`` (``trials``, ``controllers``, ``initial_angle_deg``, ``duration`` s).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import pandas as pd
+
+from hybridbalance.studies.cases import Case, load_run, run_and_save
+
+__all__ = ["TIMING_DEFAULTS", "timing_case", "run_timing_trial", "timing_table", "write_timing_table"]
+
+TIMING_DEFAULTS: dict[str, Any] = {"trials": 5, "controllers": ["nmpc", "hybrid"], "initial_angle_deg": 45.0,
+                                   "duration": 10.0}
+
+
+def timing_case(cfg: Mapping[str, Any], controller: str, trial: int) -> Case:
+    """The timing scenario with ``controller``; ``trial`` only labels the repetition."""
+    s = {**TIMING_DEFAULTS, **dict((cfg.get("studies", {}) or {}).get("timing", {}) or {})}
+    return Case(controller=controller, theta0_deg=float(s["initial_angle_deg"]), duration=float(s["duration"]),
+                label=f"timing trial {trial}", extra={"trial": int(trial)})
+
+
+def run_timing_trial(cfg: Mapping[str, Any], controller: str, trial: int, csv_path: str | Path,
+                     meta_path: str | Path) -> None:
+    """Run and save one timed trial (wall-time statistics kept)."""
+    run_and_save(timing_case(cfg, controller, trial), cfg, csv_path, meta_path, keep_timing=True)
+
+
+def timing_table(runs: Mapping[str, Sequence[tuple[str | Path, str | Path]]]) -> pd.DataFrame:
+    """Table B1: per trial the wall time of each controller (s), hybrid/NMPC ratio, NMPC solves.
+
+    ``runs`` maps 'nmpc' and 'hybrid' to their trials' saved files, in trial order. The last
+    row (``trial = 'mean'``) holds the means; its ratio is mean(hybrid) / mean(nmpc).
+    """
+    cols: dict[str, list[Any]] = {}
+    outcomes: list[set[str]] = []
+    for name in ("nmpc", "hybrid"):
+        times, solves = [], []
+        for i, (csv_path, meta_path) in enumerate(runs[name]):
+            rec, _ = load_run(csv_path, meta_path)
+            times.append(float(rec.statistics["wall_time_s"]))
+            solves.append(int(sum(1 for m in rec.mode[: len(rec.t) - 1] if m == "nmpc")))
+            if len(outcomes) <= i:
+                outcomes.append(set())
+            outcomes[i].add(rec.outcome)
+        cols[f"{name}_s"] = times
+        cols[f"{name}_nmpc_solves"] = solves
+    n = len(cols["nmpc_s"])
+    if len(cols["hybrid_s"]) != n:
+        raise ValueError("need the same number of trials for both controllers")
+    df = pd.DataFrame({"trial": list(range(1, n + 1)), "nmpc_s": cols["nmpc_s"], "hybrid_s": cols["hybrid_s"],
+                       "hybrid_to_nmpc_ratio": [h / m for h, m in zip(cols["hybrid_s"], cols["nmpc_s"])],
+                       "nmpc_solves_nmpc": cols["nmpc_nmpc_solves"], "nmpc_solves_hybrid": cols["hybrid_nmpc_solves"],
+                       "outcome": ["failed" if "failed" in o else "completed" for o in outcomes]})
+    mean = {"trial": "mean", "nmpc_s": df["nmpc_s"].mean(), "hybrid_s": df["hybrid_s"].mean(),
+            "hybrid_to_nmpc_ratio": df["hybrid_s"].mean() / df["nmpc_s"].mean(),
+            "nmpc_solves_nmpc": df["nmpc_solves_nmpc"].mean(), "nmpc_solves_hybrid": df["nmpc_solves_hybrid"].mean(),
+            "outcome": "failed" if (df["outcome"] == "failed").any() else "completed"}
+    return pd.concat([df.astype({"trial": object}), pd.DataFrame([mean])], ignore_index=True)
+
+
+def write_timing_table(runs: Mapping[str, Sequence[tuple[str | Path, str | Path]]], csv_path: str | Path) -> None:
+    Path(csv_path).parent.mkdir(parents=True, exist_ok=True)
+    timing_table(runs).to_csv(csv_path, index=False, float_format="%.6g")
