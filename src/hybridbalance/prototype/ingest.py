@@ -126,6 +126,8 @@ def _read_rows(entry: LogEntry, on_error: str):
     if not path.is_file():
         raise IngestError(f"{path}: not a regular file ({entry.where})")
     raw = path.read_bytes()
+    if not raw.strip():
+        raise IngestError(f"{path}: empty file ({len(raw)} byte(s), nothing but whitespace) ({entry.where})")
     pieces = raw.split(b"\n")
     if pieces and pieces[-1] == b"":
         pieces.pop()  # the newline that ends the last line does not start another one
