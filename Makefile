@@ -1,0 +1,96 @@
+# hybridbalance: build the environment from the lock, run the pipeline, run the tests.
+#
+#   make            create .venv from environment.lock, install the package, run `snakemake -c2`
+#   make test       same environment, then snakemake --lint, snakefmt --check, pytest (all of tests/)
+#   make test-fast  pytest without the `slow` and `pipeline` markers
+#   make lock       regenerate environment.lock from pyproject.toml (needs the package registries)
+#   make reference  refresh the committed reference outputs that CI compares against
+#   make clean      remove the virtualenvs and caches (never results/ or paper_figures/)
+#
+# The dependency list lives in pyproject.toml only; environment.lock is derived from it by `make lock`.
+
+SHELL := bash
+.SHELLFLAGS := -euo pipefail -c
+.DEFAULT_GOAL := all
+.DELETE_ON_ERROR:
+
+PYTHON ?= python3.11
+VENV := .venv
+BIN := $(VENV)/bin
+# Stamp file: the venv is rebuilt only when the lock or the package metadata changes.
+INSTALLED := $(VENV)/.installed
+CORES ?= 2
+
+# Tools for `make lock` live in their own venv (build/ is ignored by git), so they never enter the
+# locked environment. Their versions are hash-locked in requirements/lock-tools.txt.
+LOCK_VENV := build/lock-tools
+LOCK_BIN := $(LOCK_VENV)/bin
+# Extra pip-compile arguments, e.g. `make lock PIP_COMPILE_ARGS=--upgrade` to move every pin to the
+# newest release, or `PIP_COMPILE_ARGS="--upgrade-package casadi"` for one package.
+PIP_COMPILE_ARGS ?=
+# --all-build-deps adds pyproject's [build-system] requires (setuptools, wheel) to the lock, so the
+# package installs with --no-build-isolation under --require-hashes. --no-emit-index-url and
+# --no-emit-find-links keep this machine's index settings (pip config) out of the committed file.
+PIP_COMPILE := CUSTOM_COMPILE_COMMAND="make lock" $(LOCK_BIN)/pip-compile \
+	--generate-hashes --extra test --all-build-deps --allow-unsafe --strip-extras \
+	--no-emit-index-url --no-emit-find-links --quiet
+
+.PHONY: all venv test test-fast lint lock lock-tools reference clean
+
+all: $(INSTALLED)
+	$(BIN)/snakemake -c$(CORES)
+
+venv: $(INSTALLED)
+
+# A fresh venv every time the lock changes, so packages dropped from the lock do not linger.
+# --no-deps: the lock is complete, `pip check` below proves it. The package itself is installed
+# editable without build isolation, using the setuptools/wheel pinned in the lock.
+$(INSTALLED): environment.lock pyproject.toml
+	rm -rf $(VENV)
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --require-hashes --no-deps -r environment.lock
+	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
+	$(BIN)/python -m pip check
+	touch $@
+
+lint: $(INSTALLED)
+	$(BIN)/snakemake --lint
+	$(BIN)/snakefmt --check Snakefile workflow/
+
+# pytest exits 5 when it collects no test; that is a failure here, said out loud.
+define run_pytest
+	$(BIN)/pytest $(1) || { rc=$$?; \
+	  if [ $$rc -eq 5 ]; then echo "make: pytest collected no tests; failing" >&2; fi; \
+	  exit $$rc; }
+endef
+
+test: lint
+	$(call run_pytest,tests/)
+
+test-fast: $(INSTALLED)
+	$(call run_pytest,-m "not slow and not pipeline" tests/)
+
+lock: $(LOCK_BIN)/pip-compile
+	$(PIP_COMPILE) $(PIP_COMPILE_ARGS) --output-file environment.lock pyproject.toml
+
+# Regenerate the tool pins themselves (rarely needed).
+lock-tools: $(LOCK_BIN)/pip-compile
+	cd requirements && CUSTOM_COMPILE_COMMAND="make lock-tools" ../$(LOCK_BIN)/pip-compile \
+	  --generate-hashes --allow-unsafe --strip-extras --no-emit-index-url --no-emit-find-links \
+	  --quiet $(PIP_COMPILE_ARGS) --output-file lock-tools.txt lock-tools.in
+
+$(LOCK_BIN)/pip-compile: requirements/lock-tools.txt
+	rm -rf $(LOCK_VENV)
+	$(PYTHON) -m venv $(LOCK_VENV)
+	$(LOCK_BIN)/python -m pip install --quiet --require-hashes --no-deps -r requirements/lock-tools.txt
+	touch $@
+
+# TODO(reference outputs issue): hybridbalance.reference is built in a later issue; this target is
+# the agreed entry point for refreshing the committed reference outputs.
+reference: $(INSTALLED)
+	$(BIN)/python -m hybridbalance.reference update
+
+clean:
+	rm -rf $(VENV) $(LOCK_VENV) .pytest_cache
+	find . -path ./.git -prune -o -type d -name __pycache__ -prune -exec rm -rf {} +
+	rm -rf src/*.egg-info
