@@ -43,3 +43,77 @@ lqr:                 # Eq. 36
 
 hybrid:              # Eq. 34
   theta_sw: 0.100    # rad, nominal threshold (Sect. 3.4.2)
+  # The remaining hybrid keys (hysteresis, mass_adaptive, adaptive_intercept, adaptive_slope) take their
+  # defaults (HybridSettings): the paper's Eq. 34 without hysteresis, fixed threshold.
+
+# TODO(lead): controller and plant sections reported by their helpers. The schema accepts any keys here
+# for now (the package's settings dataclasses still reject unknown keys by name).
+nmpc: {}
+smc: {}
+contact: {}
+prototype: {}
+
+studies:
+  linearisation:     # Sect. 3.4.1, Fig. 3 (metric defined in hybridbalance.studies.linearisation)
+    ranges: [0.015, 0.030, 0.050, 0.080, 0.100, 0.150, 0.200]  # rad; 0.200 is the outside reference
+    search_interval: [0.015, 0.150]  # rad, shaded in Fig. 3
+    n_theta: 41      # -, grid points in theta
+    n_thetadot: 41   # -, grid points in thetadot
+    rate_factor: 1.0 # -, thetadot range = rate_factor * omega0 * range
+    input: lqr       # input on the grid: saturated LQR law (lqr) or zero
+
+  threshold:         # Sect. 3.4.2, Tables 2-3
+    candidates: [0.015, 0.030, 0.050, 0.080, 0.100, 0.150]  # rad
+    # Paper silent ("identical initial conditions"). 20 deg (0.349 rad) lies well above the largest
+    # candidate (0.150 rad = 8.6 deg), so every candidate starts under NMPC and hands over to LQR during
+    # the transient, and well below the 35-45 deg large-angle test, which is a separate experiment.
+    initial_angle_deg: 20.0  # deg, released at rest
+    duration: 10.0   # s
+
+  sensitivity:       # Sect. 3.4.3, Table 4, Eq. 45 (initial angle and duration: those of threshold)
+    factors: [0.8, 0.9, 1.0, 1.1, 1.2]         # -, on m_p (rho_m, Eq. 44) and, separately, on L
+    candidates: [0.08, 0.09, 0.10, 0.11, 0.12] # rad, local scan per factor
+    # Paper silent. true: LQR gain and NMPC model use the varied m_p / L. The paper asks whether the
+    # optimal threshold "depends on nominal model parameters" and offers Eq. 45 for "parameter-dependent
+    # threshold adjustment", which presumes the mass is known, hence known to the model-based laws too.
+    # false: the controllers keep Table 1 (a robustness-to-mismatch study instead).
+    controller_knows_parameters: true
+
+  large_angle:       # Sect. 4.3.1, Table 5, Fig. 5; its runs also serve Table 7 (same cases)
+    initial_angles_deg: [35.0, 40.0, 45.0]  # deg
+    controllers: [lqr, nmpc, hybrid]
+    duration: 10.0   # s (also the duration of the SMC benchmark runs, which share these cases)
+
+  smc_benchmark:     # Sect. 4.3.2, Tables 6-7
+    initial_angles_deg: [15.0, 25.0, 35.0, 40.0, 45.0]  # deg
+    # Table 7 "stable": the run completed without overturning AND |theta| settled inside the tolerance
+    # band (metrics.tolerance_fraction x initial angle) and stayed there to the end; else "failed".
+    controllers: [smc, hybrid]
+
+  pulse:             # Sect. 4.3.5, Fig. A1
+    magnitudes_N: [50.0, 65.0, 70.0, 80.0]  # N, horizontal force at the centre of mass
+    # Paper silent on onset, length and initial state. The text speaks of the balanced system, so the
+    # run starts upright at rest; 2 s onset as in the step test; 0.1 s is a short push (an impact),
+    # giving an impulse of 5-8 N s.
+    initial_angle_deg: 0.0  # deg
+    onset: 2.0       # s
+    pulse_duration: 0.1  # s
+    duration: 10.0   # s
+    # Recovery: |theta| back inside this fraction of the peak deviation for good (the 5 % rule of Table 6
+    # applied to the excursion the pulse caused).
+    recovery_band_fraction: 0.05  # -
+
+  step:              # Sect. 4.3.5, Fig. D1 (paper: 3.62, 5.89, 8.11 deg max post-step deviation)
+    magnitudes_N: [10.0, 20.0, 30.0]  # N
+    onset: 2.0       # s, paper: "at t = 2 s after the initial recovery process"
+    # Paper silent on the initial angle; an initial recovery must precede the step. 10 deg: a visible
+    # recovery that the hybrid (settling ~1 s, Tables 2 and 5) completes before t = 2 s.
+    initial_angle_deg: 10.0  # deg
+    duration: 10.0   # s
+
+  timing:            # Sect. 4.3.4, Table B1 (outputs differ between identical runs: wall time)
+    trials: 5        # -, paper: five repeated runs
+    controllers: [nmpc, hybrid]
+    # Paper: "the same simulation conditions"; we take the hardest large-angle case, 45 deg, 10 s.
+    initial_angle_deg: 45.0  # deg
+    duration: 10.0   # s

@@ -52,9 +52,10 @@ def sensitivity_table(runs: Mapping[tuple[str, float], Sequence[tuple[str | Path
 
     Parameters
     ----------
-    runs : mapping
+    runs : mapping or sequence
         ``(parameter, factor) -> [(csv, json), ...]`` with ``parameter`` in {'m_p', 'L'},
-        one saved run per candidate threshold.
+        one saved run per candidate threshold; or the same as a list of mappings with keys
+        ``parameter``, ``factor``, ``runs``.
 
     Returns
     -------
@@ -65,6 +66,8 @@ def sensitivity_table(runs: Mapping[tuple[str, float], Sequence[tuple[str | Path
         ``parameter, factor, threshold_rad, <indices>, outcome, five_index_cost, selected``.
     """
     settings = metric_settings(cfg)
+    if not isinstance(runs, Mapping):  # list of {"parameter", "factor", "runs"} (as the workflow passes it)
+        runs = {(g["parameter"], float(g["factor"])): [tuple(r) for r in g["runs"]] for g in runs}
     rows, long = [], []
     for (parameter, factor), files in runs.items():
         t2 = indices_table(files, settings)

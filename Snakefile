@@ -1,0 +1,25 @@
+# hybridbalance: every table and figure of the paper from config/config.yaml.
+# Run: snakemake -c2     (test config: snakemake -c2 --configfile config/test/config.yaml)
+from snakemake.utils import min_version
+
+min_version("8.0")
+
+
+configfile: "config/config.yaml"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/model.smk"
+include: "workflow/rules/linearisation.smk"
+include: "workflow/rules/threshold.smk"
+include: "workflow/rules/sensitivity.smk"
+include: "workflow/rules/comparison.smk"
+include: "workflow/rules/disturbance.smk"
+include: "workflow/rules/timing.smk"
+include: "workflow/rules/report.smk"
+
+
+rule all:
+    input:
+        all_artifacts(),
+    default_target: True

@@ -1,0 +1,226 @@
+# Helpers of the workflow: config validation, the config subsets each rule depends on (its params),
+# the package source files each rule's code depends on (its code inputs), file names of the cases.
+import copy
+
+from snakemake.utils import validate
+
+
+validate(config, schema="../schemas/config.schema.yaml")
+
+STUDIES = config["studies"]
+SRC = "src/hybridbalance/"
+
+# Outputs that legitimately differ between two identical runs (wall-clock time). Comparisons of a
+# run against the committed reference outputs must exclude these rules' outputs.
+NONDETERMINISTIC_RULES = ["timing_trial", "timing_table"]
+NONDETERMINISTIC_OUTPUTS = [
+    "results/timing/",
+    "results/tables/tableB1_timing.csv",
+    "paper_figures/tableB1_timing.md",
+    "paper_figures/tableB1_timing.tex",
+]
+
+# Config sections a controller reads (hybridbalance.controllers.<name>.build).
+CONTROLLER_SECTIONS = {
+    "lqr": ["lqr"],
+    "nmpc": ["nmpc"],
+    "hybrid": ["lqr", "nmpc", "hybrid"],
+    "smc": ["smc"],
+}
+
+# Package source files behind one closed-loop run on the ODE plant, and per controller.
+SIMULATION_CODE = [
+    "config.py",
+    "model.py",
+    "simulate.py",
+    "disturbances.py",
+    "metrics.py",
+    "controllers/__init__.py",
+    "controllers/base.py",
+    "plants/__init__.py",
+    "plants/base.py",
+    "plants/ode.py",
+    "studies/cases.py",
+]
+CONTROLLER_CODE = {
+    "lqr": ["controllers/lqr.py"],
+    "nmpc": ["controllers/nmpc.py", "controllers/lqr.py", "discretisation.py"],
+    "hybrid": [
+        "controllers/hybrid.py",
+        "controllers/nmpc.py",
+        "controllers/lqr.py",
+        "discretisation.py",
+    ],
+    "smc": ["controllers/smc.py"],
+}
+FIGURE_CODE = ["figures/style.py", "studies/cases.py", "simulate.py"]
+
+RENDERED_TABLES = {
+    "table1_parameters": "Table 1. Physical parameters (m_p = m_b + m_h derived, Eq. 1).",
+    "table2_threshold_indices": "Table 2. Performance indices of the switching-threshold candidates.",
+    "table3_five_index": "Table 3. Five-index cost J5 of the threshold candidates; selected = minimum.",
+    "table4_sensitivity": "Table 4. J5-optimal threshold per factor on m_p and on L.",
+    "table5_large_angle": "Table 5. Large-initial-angle comparison of hybrid, LQR and NMPC.",
+    "table6_smc": "Table 6. SMC benchmark indices with maximum angle and tolerance band.",
+    "table7_recoverability": "Table 7. Recoverability (stable: no overturn and settled in band).",
+    "tableB1_timing": "Table B1. Computation time of NMPC alone and of the hybrid (s).",
+    "eq45_mass_threshold_fit": "Eq. 45 fit of the optimal threshold against rho_m.",
+    "pulse_disturbance": "Pulse disturbances on the hybrid: peak deviation and recovery.",
+    "step_disturbance": "Step disturbances on the hybrid: maximum post-step deviation.",
+}
+
+
+wildcard_constraints:
+    mass=r"\d+\.\d\d",
+    length=r"\d+\.\d\d",
+    theta_sw=r"\d+\.\d\d\d",
+    controller="lqr|nmpc|hybrid|smc",
+    angle=r"\d+(\.\d+)?",
+    kind="pulse|step",
+    force=r"-?\d+(\.\d+)?",
+    trial=r"\d+",
+    table="|".join(RENDERED_TABLES),
+
+
+def fmt_factor(f):
+    return f"{float(f):.2f}"
+
+
+def fmt_sw(x):
+    return f"{float(x):.3f}"
+
+
+def fmt_num(a):
+    return f"{float(a):g}"
+
+
+def code(*files):
+    """Package source files (relative to src/hybridbalance/) as workflow inputs."""
+    return [SRC + f for f in dict.fromkeys(files)]
+
+
+def simulation_code(controller, study_module):
+    return code(*SIMULATION_CODE, *CONTROLLER_CODE[controller], study_module)
+
+
+def subconfig(*paths, drop=()):
+    """The config values at dotted ``paths`` as a nested mapping (what a rule's code reads).
+
+    ``drop`` lists dotted keys to leave out (values a wildcard overrides)."""
+    out = {}
+    for path in paths:
+        keys = path.split(".")
+        src = config
+        for k in keys:
+            src = src.get(k, {}) if isinstance(src, dict) else {}
+        dst = out
+        for k in keys[:-1]:
+            dst = dst.setdefault(k, {})
+        dst[keys[-1]] = copy.deepcopy(src)
+    for path in drop:
+        *head, last = path.split(".")
+        dst = out
+        for k in head:
+            dst = dst.get(k, {})
+        dst.pop(last, None)
+    return out
+
+
+def run_config(controller, *study_paths, drop=()):
+    """Config of one closed-loop run: model, simulation, the controller's sections, the study's keys."""
+    return subconfig(
+        "parameters",
+        "model",
+        "simulation",
+        *CONTROLLER_SECTIONS[controller],
+        *study_paths,
+        drop=drop,
+    )
+
+
+def threshold_run_config(wildcards):
+    paths = ["studies.threshold.initial_angle_deg", "studies.threshold.duration"]
+    if fmt_factor(wildcards.mass) != "1.00" or fmt_factor(wildcards.length) != "1.00":
+        paths.append("studies.sensitivity.controller_knows_parameters")
+    return run_config("hybrid", *paths, drop=["hybrid.theta_sw"])
+
+
+def threshold_run(mass, length, theta_sw, ext="csv"):
+    return f"results/runs/threshold/m{fmt_factor(mass)}_L{fmt_factor(length)}_sw{fmt_sw(theta_sw)}.{ext}"
+
+
+def threshold_sweep_runs(ext):
+    return [threshold_run(1, 1, c, ext) for c in STUDIES["threshold"]["candidates"]]
+
+
+def sensitivity_groups():
+    """[{parameter, factor, runs: [[csv, json], ...]}] for Table 4."""
+    s = STUDIES["sensitivity"]
+    groups = []
+    for parameter in ("m_p", "L"):
+        for f in s["factors"]:
+            mass, length = (f, 1) if parameter == "m_p" else (1, f)
+            runs = [[threshold_run(mass, length, c, e) for e in ("csv", "json")] for c in s["candidates"]]
+            groups.append({"parameter": parameter, "factor": float(f), "runs": runs})
+    return groups
+
+
+def sensitivity_runs(ext):
+    files = [r[0 if ext == "csv" else 1] for g in sensitivity_groups() for r in g["runs"]]
+    return list(dict.fromkeys(files))
+
+
+def angle_run(controller, angle, ext="csv"):
+    return f"results/runs/initial_angle/{controller}_{fmt_num(angle)}deg.{ext}"
+
+
+def large_angle_runs(ext):
+    s = STUDIES["large_angle"]
+    return [angle_run(c, a, ext) for a in s["initial_angles_deg"] for c in s["controllers"]]
+
+
+def smc_runs(ext):
+    return [angle_run("smc", a, ext) for a in STUDIES["smc_benchmark"]["initial_angles_deg"]]
+
+
+def recoverability_runs(ext):
+    s = STUDIES["smc_benchmark"]
+    return [angle_run(c, a, ext) for c in s["controllers"] for a in s["initial_angles_deg"]]
+
+
+def disturbance_runs(kind, ext):
+    return [f"results/runs/{kind}/{fmt_num(m)}N.{ext}" for m in STUDIES[kind]["magnitudes_N"]]
+
+
+def timing_runs(controller, ext):
+    n = STUDIES["timing"]["trials"]
+    return [f"results/timing/{controller}_trial{i}.{ext}" for i in range(1, n + 1)]
+
+
+def figure(slug):
+    return [f"paper_figures/{slug}.pdf", f"paper_figures/{slug}.png"]
+
+
+def all_artifacts():
+    tables = [f"results/tables/{t}.csv" for t in RENDERED_TABLES]
+    rendered = [f"paper_figures/{t}.{e}" for t in RENDERED_TABLES for e in ("md", "tex")]
+    figures = [
+        f
+        for slug in (
+            "fig1_model",
+            "fig2_framework",
+            "fig3_linearisation_error",
+            "fig4_signal_flow",
+            "fig5_large_angle",
+            "figA1_pulse_disturbance",
+            "figD1_step_disturbance",
+            "eq45_mass_threshold_fit",
+        )
+        for f in figure(slug)
+    ]
+    extra = [
+        "results/tables/fig3_linearisation_error.csv",
+        "results/tables/table4_sensitivity_candidates.csv",
+        "results/audit/paper_consistency.csv",
+    ]
+    return tables + rendered + figures + extra

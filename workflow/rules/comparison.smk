@@ -1,0 +1,75 @@
+# Sect. 4.3.1-4.3.2, Tables 5-7 and Fig. 5: one run per (controller, initial angle), shared by the
+# large-angle comparison and the SMC benchmark.
+
+
+rule initial_angle_run:
+    input:
+        code=lambda w: simulation_code(w.controller, "studies/comparison.py"),
+    output:
+        trajectory="results/runs/initial_angle/{controller}_{angle}deg.csv",
+        meta="results/runs/initial_angle/{controller}_{angle}deg.json",
+    log:
+        "logs/initial_angle_run/{controller}_{angle}deg.log",
+    benchmark:
+        "benchmarks/out/initial_angle_run/{controller}_{angle}deg.tsv"
+    params:
+        cfg=lambda w: run_config(w.controller),
+        duration=STUDIES["large_angle"]["duration"],
+    script:
+        "../scripts/initial_angle_run.py"
+
+
+rule table5_large_angle:
+    input:
+        trajectories=large_angle_runs("csv"),
+        metas=large_angle_runs("json"),
+        code=code("studies/comparison.py", "studies/cases.py", "metrics.py"),
+    output:
+        table5="results/tables/table5_large_angle.csv",
+    log:
+        "logs/table5_large_angle/table5_large_angle.log",
+    params:
+        cfg=subconfig("metrics"),
+    script:
+        "../scripts/table5_large_angle.py"
+
+
+rule smc_tables:
+    input:
+        smc_trajectories=smc_runs("csv"),
+        smc_metas=smc_runs("json"),
+        trajectories=recoverability_runs("csv"),
+        metas=recoverability_runs("json"),
+        code=code("studies/comparison.py", "studies/cases.py", "metrics.py"),
+    output:
+        table6="results/tables/table6_smc.csv",
+        table7="results/tables/table7_recoverability.csv",
+    log:
+        "logs/smc_tables/smc_tables.log",
+    params:
+        cfg=subconfig("metrics"),
+        controllers=STUDIES["smc_benchmark"]["controllers"],
+    script:
+        "../scripts/smc_tables.py"
+
+
+rule fig5_large_angle:
+    input:
+        trajectories=large_angle_runs("csv"),
+        metas=large_angle_runs("json"),
+        code=code("figures/fig5_large_angle.py", *FIGURE_CODE),
+    output:
+        pdf=report(
+            "paper_figures/fig5_large_angle.pdf",
+            caption="../report/fig5_large_angle.rst",
+            category="Comparison",
+        ),
+        png=report(
+            "paper_figures/fig5_large_angle.png",
+            caption="../report/fig5_large_angle.rst",
+            category="Comparison",
+        ),
+    log:
+        "logs/fig5_large_angle/fig5_large_angle.log",
+    script:
+        "../scripts/fig5_large_angle.py"

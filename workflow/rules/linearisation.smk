@@ -1,0 +1,37 @@
+# Sect. 3.4.1, Fig. 3: linearisation error of the pitch acceleration over the angular ranges.
+
+
+rule linearisation_error:
+    input:
+        code=code("studies/linearisation.py", "model.py", "controllers/lqr.py", "config.py"),
+    output:
+        table="results/tables/fig3_linearisation_error.csv",
+    log:
+        "logs/linearisation_error/linearisation_error.log",
+    params:
+        cfg=subconfig("parameters", "model", "simulation.u_max", "lqr", "studies.linearisation"),
+    script:
+        "../scripts/linearisation_error.py"
+
+
+rule fig3_linearisation_error:
+    input:
+        table="results/tables/fig3_linearisation_error.csv",
+        code=code("figures/fig3_linearisation.py", "figures/style.py"),
+    output:
+        pdf=report(
+            "paper_figures/fig3_linearisation_error.pdf",
+            caption="../report/fig3_linearisation_error.rst",
+            category="Threshold",
+        ),
+        png=report(
+            "paper_figures/fig3_linearisation_error.png",
+            caption="../report/fig3_linearisation_error.rst",
+            category="Threshold",
+        ),
+    log:
+        "logs/fig3_linearisation_error/fig3_linearisation_error.log",
+    params:
+        cfg=subconfig("studies.linearisation"),
+    script:
+        "../scripts/fig3_linearisation_error.py"

@@ -1,0 +1,56 @@
+# Sect. 2 and the schematics: Table 1 from the config, Figs. 1, 2 and 4 drawn from the config.
+
+
+rule table1_parameters:
+    input:
+        code=code("config.py", "model.py", "tables/paper.py"),
+    output:
+        table="results/tables/table1_parameters.csv",
+    log:
+        "logs/table1_parameters/table1_parameters.log",
+    params:
+        cfg=subconfig("parameters"),
+    script:
+        "../scripts/table1_parameters.py"
+
+
+rule fig1_model:
+    input:
+        code=code("figures/fig1_model.py", "figures/style.py", "config.py"),
+    output:
+        pdf=report("paper_figures/fig1_model.pdf", caption="../report/fig1_model.rst", category="Model"),
+        png=report("paper_figures/fig1_model.png", caption="../report/fig1_model.rst", category="Model"),
+    log:
+        "logs/fig1_model/fig1_model.log",
+    params:
+        cfg=subconfig("parameters"),
+    script:
+        "../scripts/fig1_model.py"
+
+
+rule fig2_framework:
+    input:
+        code=code("figures/fig2_framework.py", "figures/blocks.py", "figures/style.py"),
+    output:
+        pdf=report("paper_figures/fig2_framework.pdf", caption="../report/fig2_framework.rst", category="Model"),
+        png=report("paper_figures/fig2_framework.png", caption="../report/fig2_framework.rst", category="Model"),
+    log:
+        "logs/fig2_framework/fig2_framework.log",
+    params:
+        cfg=subconfig("hybrid.theta_sw", "simulation.u_max"),
+    script:
+        "../scripts/fig2_framework.py"
+
+
+rule fig4_signal_flow:
+    input:
+        code=code("figures/fig4_signal_flow.py", "figures/blocks.py", "figures/style.py"),
+    output:
+        pdf=report("paper_figures/fig4_signal_flow.pdf", caption="../report/fig4_signal_flow.rst", category="Model"),
+        png=report("paper_figures/fig4_signal_flow.png", caption="../report/fig4_signal_flow.rst", category="Model"),
+    log:
+        "logs/fig4_signal_flow/fig4_signal_flow.log",
+    params:
+        cfg=subconfig("simulation.sample_time", "simulation.max_substep"),
+    script:
+        "../scripts/fig4_signal_flow.py"

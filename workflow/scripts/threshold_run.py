@@ -1,0 +1,10 @@
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")
+
+"""One hybrid run of the threshold sweep / sensitivity study."""
+from hybridbalance.studies.threshold import run_threshold_case
+
+w = snakemake.wildcards
+run_threshold_case(snakemake.params.cfg, float(w.theta_sw), float(w.mass), float(w.length),
+                   snakemake.output.trajectory, snakemake.output.meta)
