@@ -79,8 +79,13 @@ class NMPCSettings:
     input_interpolation: str = "linear"
     """'linear': ``u_m = (u_k+u_{k+1})/2`` (paper, Sect. 4.2.1); 'zoh': piecewise-constant
     input ``u_k`` over interval k (matches the plant's zero-order hold; not the paper's form)."""
-    solver: str = "ipopt"
-    """NLP solver, one of :data:`SOLVERS`."""
+    solver: str = "sqpmethod"
+    """NLP solver, one of :data:`SOLVERS`. Default: CasADi's SQP with the sparse active-set
+    QP solver qrqp, exact Hessian, expanded, primal warm start: the fastest configuration of
+    ``benchmarks/nmpc_speed.py`` whose closed loop matches the plain-IPOPT baseline to
+    1e-3 rad (measured 4e-9 rad at 45 deg; median 2.0 ms vs 26 ms, max 8.3 ms < 20 ms
+    sample, on the loaded 2-core machine; see the report/README). 'ipopt' is the
+    paper-agnostic reference."""
     qpsol: str = "qrqp"
     """QP solver for 'sqpmethod' and 'rti' (e.g. 'qrqp', 'osqp', 'qpoases', 'hpipm')."""
     expand: bool = True
@@ -93,6 +98,10 @@ class NMPCSettings:
     """Initialise each solve with the plan of the previous one shifted by one sample."""
     warm_start_dual: bool = True
     """Also shift the multipliers and tell IPOPT to use them (``warm_start_init_point``)."""
+    initial_guess: str = "lqr_rollout"
+    """Guess for a cold start (first call, after a pause, or with ``warm_start=False``):
+    'lqr_rollout' (saturated LQR simulated on the prediction model) or 'zeros'
+    (CasADi's default guess; used by the benchmark's baseline)."""
     max_iter: int = 100
     """Iteration limit of the NLP solver (1 for 'rti' regardless)."""
     tol: float = 1e-8
@@ -119,6 +128,8 @@ class NMPCSettings:
             raise ValueError(f"nmpc.horizon must be a positive integer, got {self.horizon!r}")
         if len(self.Q) != 4 or min(self.Q) < 0 or self.R <= 0 or self.terminal_weight < 0:
             raise ValueError("nmpc: need Q (4 values >= 0), R > 0, terminal_weight >= 0")
+        if self.initial_guess not in ("lqr_rollout", "zeros"):
+            raise ValueError(f"nmpc.initial_guess must be 'lqr_rollout' or 'zeros', got {self.initial_guess!r}")
         if self.max_iter < 1 or self.tol <= 0:
             raise ValueError("nmpc: need max_iter >= 1 and tol > 0")
 
@@ -282,6 +293,7 @@ class NMPCController:
         self.problem = _transcription(params, self.u_max, self.sample_time, self.settings, options)
         self.K = lqr_gain(params, self.settings.fallback_lqr, options)
         self._f_np = lambda x, u: dynamics(x, u, params, 0.0, options)  # noqa: E731
+        self._shift_w, self._shift_g = self._shift_permutations()
         self.reset()
 
     # ------------------------------------------------------------------ life cycle
@@ -317,25 +329,18 @@ class NMPCController:
                 x = w[pr.x_index[i]]  # keep the guess bounded if the rollout diverges
         return w
 
-    def _shift(self, v: np.ndarray, blocks: list[list[int]]) -> np.ndarray:
-        """Shift a stage-wise vector by one stage, repeating the last stage."""
-        out = v.copy()
-        for a, b in zip(blocks[:-1], blocks[1:]):
-            out[a] = v[b]
-        return out
-
-    def _stage_blocks(self) -> list[list[int]]:
+    def _shift_permutations(self) -> tuple[np.ndarray, np.ndarray]:
+        """Index arrays that shift ``w`` and ``g`` by one stage (last stage repeated)."""
         pr = self.problem
-        blocks = []
-        for i in range(pr.N + 1):
-            blk = list(pr.x_index[i])
-            if i < pr.nu_nodes:
-                blk.append(pr.u_index[i])
-            blocks.append(blk)
-        # the 'zoh' layout has no u_N: pad the last block so lengths match when shifting
-        if len(blocks[-1]) != len(blocks[-2]):
-            blocks[-1] = blocks[-1] + [blocks[-2][-1]]
-        return blocks
+        perm_w = np.arange(pr.nw)
+        for i in range(pr.N):
+            perm_w[pr.x_index[i]] = pr.x_index[i + 1]
+        for i in range(pr.nu_nodes - 1):
+            perm_w[pr.u_index[i]] = pr.u_index[i + 1]
+        # g = [x_0 - p, d_0, ..., d_{N-1}]: the initial-state block keeps its place
+        perm_g = np.arange(pr.ng)
+        perm_g[4:-4] = np.arange(8, pr.ng)
+        return perm_w, perm_g
 
     def _is_fresh(self, t: float) -> bool:
         return self._t_last is not None and abs((t - self._t_last) - self.sample_time) <= 1e-6 * max(1.0, self.sample_time)
@@ -347,21 +352,21 @@ class NMPCController:
         s = self.settings
         x = np.asarray(x, float).reshape(4)
         fresh = self._is_fresh(t) and self._w is not None
-        blocks = self._stage_blocks()
         args: dict[str, Any] = {"p": x, "lbx": pr.lbw, "ubx": pr.ubw, "lbg": pr.lbg, "ubg": pr.ubg}
         if fresh and s.warm_start:
-            w0 = self._shift(self._w, blocks)
+            w0 = self._w[self._shift_w]
             w0[pr.x_index[0]] = x
             args["x0"] = w0
             if s.warm_start_dual and self._lam_g is not None:
-                lg = self._lam_g.copy()
-                lg[4:-4] = self._lam_g[8:]
-                args["lam_g0"] = lg
-                args["lam_x0"] = self._shift(self._lam_x, blocks)
+                args["lam_g0"] = self._lam_g[self._shift_g]
+                args["lam_x0"] = self._lam_x[self._shift_w]
         else:
             if not fresh:
                 self._counts["cold_starts"] += 1
-            args["x0"] = self._rollout_guess(x)
+            if s.initial_guess == "zeros":
+                args["x0"] = np.zeros(pr.nw)
+            else:
+                args["x0"] = self._rollout_guess(x)
         # the previous plan's next input, available only if that plan is fresh and converged
         plan_u = None
         if fresh and self._plan_ok and pr.nu_nodes > 1:
@@ -405,7 +410,7 @@ class NMPCController:
                 u = saturate(plan_u, self.u_max)
                 self._counts["fallback_plan"] += 1
                 # keep shifting the last good plan so a second failure uses its next input
-                self._w = self._shift(self._w, blocks)
+                self._w = self._w[self._shift_w]
                 self._lam_g = None
                 self._plan_ok = True
             else:

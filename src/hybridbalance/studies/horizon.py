@@ -7,9 +7,27 @@ and the solve times. ``python -m hybridbalance.studies.horizon`` prints one JSON
 horizon.
 
 Result on this machine (2 cores, 0.02 s sample, u_max = 80 N m, theta_0 = 45 deg, 6 s,
-default solver settings), filled in from the study's own output:
+IPOPT at the time of the study), from the study's own output:
 
-RESULTS_PLACEHOLDER
+======  ==========  =========  ===========  ==========  =========
+N_p     horizon s   outcome    settling s   median ms   max ms
+======  ==========  =========  ===========  ==========  =========
+20      0.4         failed     --           3.4         9.8
+30      0.6         failed     --           3.4         19.0
+40      0.8         completed  3.56         3.4         13.7
+50      1.0         completed  2.77         4.1         13.4
+60      1.2         completed  2.60         4.5         15.0
+70      1.4         completed  2.26         8.9         34.9
+80      1.6         completed  2.45         9.6         120
+100     2.0         completed  2.55         8.5         149
+======  ==========  =========  ===========  ==========  =========
+
+(IPOPT, expanded, warm-started; timings on a loaded machine.) Without a terminal term
+the horizon must cover the recovery manoeuvre: below 0.8 s of prediction the
+controller overturns from 45 deg. ``N_p = 50`` (1.0 s) is the default: the shortest
+horizon with margin above the failure boundary (40 recovers only just, settling 3.6 s),
+within 0.2-0.5 s of the settling times of longer horizons, and with solve times well
+inside the 20 ms sample.
 """
 
 from __future__ import annotations

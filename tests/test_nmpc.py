@@ -1,0 +1,196 @@
+"""Tests of :mod:`hybridbalance.controllers.nmpc`: transcription, receding horizon, warm start, failures."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+ca = pytest.importorskip("casadi")
+
+from hybridbalance.controllers.base import Controller  # noqa: E402
+from hybridbalance.controllers.lqr import lqr_gain  # noqa: E402
+from hybridbalance.controllers.nmpc import NMPCController, NMPCSettings, build  # noqa: E402
+from hybridbalance.discretisation import hermite_simpson_step  # noqa: E402
+from hybridbalance.model import Parameters, casadi_dynamics, dynamics, linearise  # noqa: E402
+from hybridbalance.plants.ode import ODEPlant  # noqa: E402
+from hybridbalance.simulate import simulate  # noqa: E402
+
+P = Parameters()
+DT = 0.02
+UMAX = 80.0
+FAST = NMPCSettings(horizon=20)  # single solves and failure handling
+DEFAULT = NMPCSettings()  # closed loops: N_p = 20 is too short to recover (studies/horizon.py)
+
+
+def x0(deg):
+    return np.array([0.0, math.radians(deg), 0.0, 0.0])
+
+
+# ---------------------------------------------------------------- prediction model
+def test_casadi_dynamics_equals_numpy_dynamics():
+    f = casadi_dynamics(P)
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        x = rng.normal(size=4) * [1, 1, 2, 3]
+        u = rng.uniform(-80, 80)
+        assert np.allclose(np.asarray(f(x, u)).ravel(), dynamics(x, u, P), rtol=1e-13, atol=1e-12)
+
+
+def test_linearise_matches_casadi_jacobian_and_finite_differences():
+    A, B = linearise(P)
+    x = ca.SX.sym("x", 4)
+    u = ca.SX.sym("u")
+    f = casadi_dynamics(P)
+    J = ca.Function("J", [x, u], [ca.jacobian(f(x, u), x), ca.jacobian(f(x, u), u)])
+    Ac, Bc = (np.asarray(m) for m in J(np.zeros(4), 0.0))
+    assert np.allclose(A, Ac, rtol=1e-12, atol=1e-12)
+    assert np.allclose(B, Bc, rtol=1e-12, atol=1e-12)
+    h = 1e-6
+    Afd = np.column_stack([(dynamics(h * e, 0.0, P) - dynamics(-h * e, 0.0, P)) / (2 * h) for e in np.eye(4)])
+    Bfd = ((dynamics(np.zeros(4), h, P) - dynamics(np.zeros(4), -h, P)) / (2 * h)).reshape(4, 1)
+    assert np.allclose(A, Afd, rtol=1e-7, atol=1e-7)
+    assert np.allclose(B, Bfd, rtol=1e-7, atol=1e-7)
+
+
+# ---------------------------------------------------------------- one solve
+@pytest.mark.parametrize("solver", ["sqpmethod", "ipopt"])
+def test_single_solve_is_a_consistent_hermite_simpson_plan(solver):
+    c = NMPCController(P, UMAX, DT, replace(FAST, solver=solver))
+    assert isinstance(c, Controller) and c.name == "nmpc"
+    u, info = c.make_step(0.0, x0(30))
+    assert info.mode == "nmpc" and not info.fallback and info.iterations > 0 and info.solve_time > 0
+    X, U = c.predicted_plan()
+    assert X.shape == (21, 4) and U.shape == (21,)
+    assert np.allclose(X[0], x0(30))  # initial-state constraint
+    assert np.all(np.abs(U) <= UMAX + 1e-8)  # Eq. 40 bounds
+    assert u == pytest.approx(U[0])  # receding horizon: the first input is applied
+    # the leaning body is caught by driving the wheels under it (forward torque)
+    assert u > 0
+    # the plan obeys the implicit Hermite-Simpson step solved independently of CasADi
+    f = lambda x, uu: dynamics(x, uu, P)  # noqa: E731
+    for k in range(20):
+        xn = hermite_simpson_step(f, X[k], U[k], U[k + 1], DT)
+        assert np.allclose(xn, X[k + 1], atol=1e-7)
+
+
+def test_ipopt_and_sqp_agree_on_the_optimum():
+    ua, _ = NMPCController(P, 30.0, DT, replace(FAST, solver="ipopt")).make_step(0.0, x0(10))
+    ub, _ = NMPCController(P, 30.0, DT, replace(FAST, solver="sqpmethod")).make_step(0.0, x0(10))
+    assert ua == pytest.approx(ub, abs=1e-5)
+
+
+def test_zoh_option_holds_the_input_within_an_interval():
+    c = NMPCController(P, UMAX, DT, replace(FAST, input_interpolation="zoh"))
+    c.make_step(0.0, x0(20))
+    X, U = c.predicted_plan()
+    assert U.shape == (20,)
+    f = lambda x, uu: dynamics(x, uu, P)  # noqa: E731
+    assert np.allclose(hermite_simpson_step(f, X[3], U[3], U[3], DT), X[4], atol=1e-7)
+
+
+# ---------------------------------------------------------------- closed loop, warm start
+def test_short_closed_loop_from_20_deg_warm_starts_and_tracks_the_plan():
+    c = NMPCController(P, UMAX, DT, DEFAULT)
+    rec = simulate(c, ODEPlant(P), x0(20), 1.0, DT)
+    st = c.statistics()
+    assert rec.outcome == "completed"
+    assert abs(rec.theta[-1]) < abs(rec.theta[0]) * 0.5
+    assert st["solve_count"] == 50 and st["failures"] == 0 and st["cold_starts"] == 1
+    assert st["fallbacks"] == 0 and st["solve_time_max_s"] >= st["solve_time_median_s"] > 0
+
+
+def test_warm_start_matches_cold_start_solution():
+    warm = NMPCController(P, UMAX, DT, FAST)
+    cold = NMPCController(P, UMAX, DT, replace(FAST, warm_start=False))
+    plant_w, plant_c = ODEPlant(P), ODEPlant(P)
+    rw = simulate(warm, plant_w, x0(25), 0.3, DT)
+    rc = simulate(cold, plant_c, x0(25), 0.3, DT)
+    assert np.max(np.abs(rw.x - rc.x)) < 1e-6
+    assert warm.statistics()["iterations_total"] < cold.statistics()["iterations_total"]
+
+
+def test_pause_reinitialises_instead_of_using_stale_plan():
+    c = NMPCController(P, UMAX, DT, DEFAULT)
+    c.make_step(0.0, x0(20))
+    c.make_step(DT, x0(19))
+    assert c.statistics()["cold_starts"] == 1
+    # the hybrid handed over to LQR for a while: next call is many samples later
+    u, info = c.make_step(1.0, x0(-15))
+    st = c.statistics()
+    assert st["cold_starts"] == 2 and st["solve_count"] == 3 and not info.fallback
+    # solved afresh for the new state: same input as a controller that never saw the old plan
+    u_fresh, _ = NMPCController(P, UMAX, DT, DEFAULT).make_step(0.0, x0(-15))
+    assert u < 0 and u == pytest.approx(u_fresh, abs=1e-5)
+
+
+# ---------------------------------------------------------------- failures
+def test_iteration_limit_failure_falls_back_to_lqr_then_shifted_plan():
+    c = NMPCController(P, UMAX, DT, FAST)
+    c.make_step(0.0, x0(20))  # a good plan
+    X, U = c.predicted_plan()
+    # force the next solve to fail, rebuilding only the solver with max_iter=1
+    bad = NMPCController(P, UMAX, DT, replace(FAST, max_iter=1))
+    c.problem = bad.problem
+    u, info = c.make_step(DT, X[1])
+    assert info.fallback and u == pytest.approx(U[1])  # shifted previous plan
+    u2, info2 = c.make_step(2 * DT, X[2])
+    assert info2.fallback and u2 == pytest.approx(U[2])
+    st = c.statistics()
+    assert st["failures"] == 2 and st["fallback_plan"] == 2 and st["fallback_lqr"] == 0
+
+
+def test_failure_without_plan_uses_saturated_lqr():
+    c = NMPCController(P, UMAX, DT, replace(FAST, max_iter=1))
+    x = x0(30)
+    u, info = c.make_step(0.0, x)
+    K = lqr_gain(P)
+    assert info.fallback
+    assert u == pytest.approx(float(np.clip(-(K @ x).item(), -UMAX, UMAX)))
+    assert c.statistics()["fallback_lqr"] == 1
+
+
+def test_exception_inside_casadi_is_an_outcome(monkeypatch):
+    c = NMPCController(P, UMAX, DT, FAST)
+
+    class Boom:
+        def __call__(self, **kw):
+            raise RuntimeError("solver crashed")
+
+        def stats(self):
+            return {}
+
+    monkeypatch.setattr(c.problem, "solver", Boom())
+    try:
+        u, info = c.make_step(0.0, x0(10))
+    finally:
+        monkeypatch.undo()
+    assert info.fallback and info.status.startswith("exception")
+    assert abs(u) <= UMAX
+    assert c.statistics()["exceptions"] == 1 and c.statistics()["failures"] == 1
+
+
+def test_build_reads_config_and_rejects_unknown_keys():
+    c = build(P, UMAX, DT, {"nmpc": {"horizon": 12, "Q": [1, 2, 3, 4]}})
+    assert c.settings.horizon == 12 and c.settings.Q == (1.0, 2.0, 3.0, 4.0)
+    assert build(P, UMAX, DT, {}).settings == NMPCSettings()
+    with pytest.raises(KeyError, match="horizn"):
+        build(P, UMAX, DT, {"nmpc": {"horizn": 12}})
+    with pytest.raises(ValueError):
+        NMPCSettings(solver="nope")
+
+
+def test_reset_clears_counts_and_plan():
+    c = NMPCController(P, UMAX, DT, FAST)
+    c.make_step(0.0, x0(10))
+    c.reset()
+    assert c.statistics()["solve_count"] == 0 and c.predicted_plan() is None
+
+
+def test_default_nmpc_recovers_from_45_deg():
+    c = NMPCController(P, UMAX, DT)
+    rec = simulate(c, ODEPlant(P), x0(45), 5.0, DT)
+    assert rec.outcome == "completed" and abs(math.degrees(rec.theta[-1])) < 1.0
+    assert c.statistics()["failures"] == 0
