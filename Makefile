@@ -1,7 +1,8 @@
 # hybridbalance: build the environment from the lock, run the pipeline, run the tests.
 #
 #   make            create .venv from environment.lock, install the package, run `snakemake -c2`
-#   make test       same environment, then snakemake --lint, snakefmt --check, pytest (all of tests/)
+#   make test       same environment, then snakemake --lint (.ci/lint_workflow.py), snakefmt --check,
+#                   pytest (all of tests/)
 #   make test-fast  pytest without the `slow` and `pipeline` markers
 #   make lock       regenerate environment.lock from pyproject.toml (needs the package registries)
 #   make reference  refresh the committed reference outputs that CI compares against
@@ -53,8 +54,9 @@ $(INSTALLED): environment.lock pyproject.toml
 	$(BIN)/python -m pip check
 	touch $@
 
+# snakemake --lint, failing on every lint except the waived ones listed (with reasons) in the script.
 lint: $(INSTALLED)
-	$(BIN)/snakemake --lint
+	$(BIN)/python .ci/lint_workflow.py $(BIN)/snakemake
 	$(BIN)/snakefmt --check Snakefile workflow/
 
 # pytest exits 5 when it collects no test; that is a failure here, said out loud.
