@@ -23,8 +23,10 @@ Usage: ``python benchmarks/nmpc_speed.py [--quick] [--duration S] [--sample-time
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
+import os
 import sys
 import time
 from dataclasses import replace
@@ -60,12 +62,27 @@ def configurations() -> dict[str, dict]:
     }
 
 
+@contextlib.contextmanager
+def _quiet_stdout():
+    """Silence C-level prints (qpOASES banner) so stdout stays one JSON object per line."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    with open(os.devnull, "w") as null:
+        os.dup2(null.fileno(), 1)
+        try:
+            yield
+        finally:
+            os.dup2(saved, 1)
+            os.close(saved)
+
+
 def run(name, overrides, theta0_deg, duration, sample_time, u_max, params):
     settings = replace(NMPCSettings(), **overrides)
-    t0 = time.perf_counter()
-    ctrl = NMPCController(params, u_max, sample_time, settings)
-    build_s = time.perf_counter() - t0
-    rec = simulate(ctrl, ODEPlant(params), [0.0, math.radians(theta0_deg), 0.0, 0.0], duration, sample_time)
+    with _quiet_stdout():
+        t0 = time.perf_counter()
+        ctrl = NMPCController(params, u_max, sample_time, settings)
+        build_s = time.perf_counter() - t0
+        rec = simulate(ctrl, ODEPlant(params), [0.0, math.radians(theta0_deg), 0.0, 0.0], duration, sample_time)
     st = ctrl.statistics()
     times = np.asarray(ctrl._solve_times) * 1e3
     row = {

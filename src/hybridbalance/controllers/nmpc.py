@@ -217,7 +217,7 @@ class _Transcription:
             opts["ipopt"] = ip
         elif s.solver == "fatrop":
             plugin = "fatrop"
-            opts.update({"structure_detection": "auto", "print_level": 0,
+            opts.update({"structure_detection": "auto", "equality": [True] * self.ng,
                          "fatrop": {"print_level": 0, "max_iter": int(s.max_iter), "tol": s.tol}})
         else:
             plugin = "sqpmethod"
