@@ -94,7 +94,7 @@ properties:
         minItems: 4
         maxItems: 4
         items: {type: number, minimum: 0}
-      R: {type: number, description: "Input weight R_L (1/(N m)^2).", default: 1.0, exclusiveMinimum: 0}
+      R: {type: number, description: "Input weight R_L (1/(N m)^2).", default: 1.0, exclusiveMinimum: 0, maximum: 1.0e+6}
 
   hybrid:
     description: Hybrid NMPC-LQR switch, Eq. 34 (and the mass-adaptive threshold of Eq. 45).

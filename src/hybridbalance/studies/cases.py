@@ -25,7 +25,7 @@ from hybridbalance.config import model_options_from_config, parameters_from_conf
 from hybridbalance.simulate import RunRecord
 
 __all__ = ["Case", "run_case", "run_and_save", "load_run", "simulation_settings", "case_indices",
-           "FAILED", "is_timing_key"]
+           "FAILED", "is_timing_key", "write_table"]
 
 FAILED = "failed"
 """Table entry of an index that a failed (overturned) run does not have."""
@@ -160,3 +160,15 @@ def case_indices(record: RunRecord, case: Case, settings) -> dict[str, Any]:
             row[k] = FAILED
     row["outcome"] = record.outcome
     return row
+
+
+def write_table(df, path: str | Path, significant: int = 6) -> None:
+    """Write a result table as CSV with ``significant`` digits for every float, also in
+    columns that mix numbers and text ('not settled', 'failed')."""
+    def fmt(v):
+        if isinstance(v, float):
+            return f"{v:.{significant}g}"
+        return v
+
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    df.map(fmt).to_csv(path, index=False)

@@ -23,7 +23,7 @@ from typing import Any, Mapping, Sequence
 import pandas as pd
 
 from hybridbalance.metrics import NOT_SETTLED
-from hybridbalance.studies.cases import Case, case_indices, load_run, run_and_save
+from hybridbalance.studies.cases import Case, case_indices, load_run, run_and_save, write_table
 from hybridbalance.studies.threshold import metric_settings
 
 __all__ = ["ANGLE_DEFAULTS", "angle_case", "run_angle_case", "large_angle_table", "smc_table",
@@ -94,13 +94,11 @@ def recoverability_table(run_files: Sequence[tuple[str | Path, str | Path]], cfg
 
 def write_large_angle_table(run_files, cfg: Mapping[str, Any], table5_csv: str | Path) -> None:
     """Write Table 5 from the saved runs."""
-    Path(table5_csv).parent.mkdir(parents=True, exist_ok=True)
-    large_angle_table(run_files, cfg).to_csv(table5_csv, index=False, float_format="%.6g")
+    write_table(large_angle_table(run_files, cfg), table5_csv)
 
 
 def write_smc_tables(smc_files, recoverability_files, cfg: Mapping[str, Any], controllers: Sequence[str],
                      table6_csv: str | Path, table7_csv: str | Path) -> None:
     """Write Table 6 (SMC runs) and Table 7 (SMC and hybrid runs)."""
-    Path(table6_csv).parent.mkdir(parents=True, exist_ok=True)
-    smc_table(smc_files, cfg).to_csv(table6_csv, index=False, float_format="%.6g")
-    recoverability_table(recoverability_files, cfg, controllers).to_csv(table7_csv, index=False, float_format="%.6g")
+    write_table(smc_table(smc_files, cfg), table6_csv)
+    write_table(recoverability_table(recoverability_files, cfg, controllers), table7_csv)

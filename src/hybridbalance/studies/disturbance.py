@@ -25,7 +25,7 @@ import numpy as np
 import pandas as pd
 
 from hybridbalance.metrics import settling_time
-from hybridbalance.studies.cases import Case, load_run, run_and_save
+from hybridbalance.studies.cases import Case, load_run, run_and_save, write_table
 
 __all__ = ["PULSE_DEFAULTS", "STEP_DEFAULTS", "disturbance_case", "run_disturbance_case", "post_onset_peak",
            "pulse_table", "step_table", "write_pulse_table", "write_step_table", "NOT_RECOVERED"]
@@ -109,12 +109,10 @@ def step_table(run_files: Sequence[tuple[str | Path, str | Path]], cfg: Mapping[
 
 
 def write_pulse_table(run_files, cfg: Mapping[str, Any], csv_path: str | Path) -> None:
-    Path(csv_path).parent.mkdir(parents=True, exist_ok=True)
-    pulse_table(run_files, cfg).to_csv(csv_path, index=False, float_format="%.6g")
+    write_table(pulse_table(run_files, cfg), csv_path)
 
 
 def write_step_table(run_files, cfg: Mapping[str, Any], csv_path: str | Path) -> None:
-    Path(csv_path).parent.mkdir(parents=True, exist_ok=True)
-    step_table(run_files, cfg).to_csv(csv_path, index=False, float_format="%.6g")
+    write_table(step_table(run_files, cfg), csv_path)
 
 

@@ -19,6 +19,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 import pandas as pd
 
+from hybridbalance.studies.cases import write_table
 from hybridbalance.studies.threshold import five_index_table, indices_table, metric_settings
 
 __all__ = ["SENSITIVITY_DEFAULTS", "sensitivity_table", "mass_threshold_fit", "write_sensitivity_tables", "remark"]
@@ -104,7 +105,12 @@ def mass_threshold_fit(table4: pd.DataFrame) -> pd.DataFrame:
     slope, intercept = np.polyfit(x, y, 1)
     resid = y - (intercept + slope * x)
     ss_tot = float(np.sum((y - y.mean()) ** 2))
-    r2: Any = 1.0 - float(np.sum(resid**2)) / ss_tot if ss_tot > 0 else "undefined (constant optimum)"
+    # optima lie on a 0.01 rad grid: a spread below 1e-9 rad is "all equal" (rounding noise otherwise
+    # gives a meaningless R^2 of 0/0)
+    constant = float(np.ptp(y)) <= 1e-9
+    r2: Any = "undefined (constant optimum)" if constant else 1.0 - float(np.sum(resid**2)) / ss_tot
+    if constant:
+        slope, intercept = 0.0, float(y.mean())
     return pd.DataFrame([{"intercept_rad": float(intercept), "slope_rad": float(slope), "r_squared": r2,
                           "n_points": int(x.size)}])
 
@@ -116,5 +122,4 @@ def write_sensitivity_tables(runs: Mapping[tuple[str, float], Sequence[tuple[str
     table4, candidates = sensitivity_table(runs, cfg)
     fit = mass_threshold_fit(table4)
     for path, df in ((table4_csv, table4), (candidates_csv, candidates), (fit_csv, fit)):
-        Path(path).parent.mkdir(parents=True, exist_ok=True)
-        df.to_csv(path, index=False, float_format="%.6g")
+        write_table(df, path)

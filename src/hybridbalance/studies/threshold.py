@@ -23,7 +23,7 @@ import pandas as pd
 
 from hybridbalance.config import settings_from_mapping
 from hybridbalance.metrics import MetricSettings, five_index_cost
-from hybridbalance.studies.cases import FAILED, Case, case_indices, load_run, run_and_save
+from hybridbalance.studies.cases import FAILED, Case, case_indices, load_run, run_and_save, write_table
 
 __all__ = ["THRESHOLD_DEFAULTS", "threshold_case", "run_threshold_case", "indices_table", "five_index_table",
            "write_threshold_tables", "metric_settings", "INDEX_COLUMNS"]
@@ -101,5 +101,4 @@ def write_threshold_tables(run_files: Sequence[tuple[str | Path, str | Path]], c
     t2 = indices_table(run_files, settings)
     t3 = five_index_table(t2, settings)
     for path, df in ((table2_csv, t2), (table3_csv, t3)):
-        Path(path).parent.mkdir(parents=True, exist_ok=True)
-        df.to_csv(path, index=False, float_format="%.6g")
+        write_table(df, path)

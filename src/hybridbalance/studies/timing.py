@@ -18,7 +18,7 @@ from typing import Any, Mapping, Sequence
 
 import pandas as pd
 
-from hybridbalance.studies.cases import Case, load_run, run_and_save
+from hybridbalance.studies.cases import Case, load_run, run_and_save, write_table
 
 __all__ = ["TIMING_DEFAULTS", "timing_case", "run_timing_trial", "timing_table", "write_timing_table"]
 
@@ -73,5 +73,4 @@ def timing_table(runs: Mapping[str, Sequence[tuple[str | Path, str | Path]]]) ->
 
 
 def write_timing_table(runs: Mapping[str, Sequence[tuple[str | Path, str | Path]]], csv_path: str | Path) -> None:
-    Path(csv_path).parent.mkdir(parents=True, exist_ok=True)
-    timing_table(runs).to_csv(csv_path, index=False, float_format="%.6g")
+    write_table(timing_table(runs), csv_path)

@@ -1,0 +1,139 @@
+"""Study cases: run, save, reload; indices rows; threshold J5 table; Eq. 45 fit (on the paper's data)."""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import asdict
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from hybridbalance.metrics import NOT_SETTLED, MetricSettings
+from hybridbalance.simulate import RunRecord
+from hybridbalance.studies.cases import FAILED, Case, case_indices, load_run, run_and_save, run_case
+from hybridbalance.studies.sensitivity import mass_threshold_fit, remark, sensitivity_table
+from hybridbalance.studies.threshold import five_index_table
+
+REPO = Path(__file__).resolve().parents[1]
+PAPER = REPO / "config" / "paper"
+CFG = yaml.safe_load((REPO / "config/config.yaml").read_text())
+
+
+def save_synthetic(tmp: Path, name: str, t, theta, case: Case, outcome="completed", mode=None, stats=None):
+    """A saved run with a prescribed pitch trajectory (for tests of the table code)."""
+    t = np.asarray(t, float)
+    x = np.zeros((t.size, 4))
+    x[:, 1] = theta
+    rec = RunRecord(t=t, x=x, u=np.zeros(t.size), mode=mode or ["lqr"] * t.size, force=np.zeros(t.size),
+                    outcome=outcome, statistics=stats or {})
+    csv, meta = tmp / f"{name}.csv", tmp / f"{name}.json"
+    rec.save(csv, meta, {"case": {**asdict(case), "extra": dict(case.extra)}})
+    return str(csv), str(meta)
+
+
+def test_run_and_save_round_trip_and_timing_keys_dropped(tmp_path):
+    case = Case(controller="lqr", theta0_deg=10.0, duration=1.0, label="x")
+    rec = run_and_save(case, CFG, tmp_path / "a.csv", tmp_path / "a.json")
+    back, case2 = load_run(tmp_path / "a.csv", tmp_path / "a.json")
+    assert case2 == case
+    np.testing.assert_array_equal(back.x, rec.x)
+    assert back.theta[0] == pytest.approx(math.radians(10.0))
+    meta = json.loads((tmp_path / "a.json").read_text())
+    assert not any("time" in k and k.endswith("_s") for k in meta["statistics"])  # deterministic metadata
+    run_and_save(case, CFG, tmp_path / "b.csv", tmp_path / "b.json", keep_timing=True)
+    assert "wall_time_s" in json.loads((tmp_path / "b.json").read_text())["statistics"]
+
+
+def test_controller_knowledge_of_scaled_parameters_matters():
+    base = dict(controller="lqr", theta0_deg=10.0, duration=1.0, mass_factor=1.2)
+    knows = run_case(Case(**base, controller_knows_parameters=True), CFG)
+    blind = run_case(Case(**base, controller_knows_parameters=False), CFG)
+    nominal = run_case(Case(controller="lqr", theta0_deg=10.0, duration=1.0), CFG)
+    assert not np.allclose(knows.x, blind.x)
+    assert not np.allclose(blind.x, nominal.x)  # the plant is scaled either way
+
+
+def test_theta_sw_of_the_case_reaches_the_controller():
+    rec = run_case(Case(controller="hybrid", theta0_deg=3.0, duration=0.05, theta_sw=0.2), CFG)
+    assert set(rec.mode) == {"lqr"}  # 3 deg < 0.2 rad: LQR from the start
+
+
+def test_case_indices_of_failed_and_settled_runs(tmp_path):
+    t = np.linspace(0, 10, 1001)
+    case = Case(controller="lqr", theta0_deg=20.0)
+    settled = case_indices(*_load(save_synthetic(tmp_path, "s", t, math.radians(20) * np.exp(-t), case)), MetricSettings())
+    # |theta| = 20 exp(-t) deg enters the 1 deg band at t = ln 20
+    assert settled["settling_time_s"] == pytest.approx(math.log(20), abs=2e-3)
+    assert settled["outcome"] == "completed"
+    failed = case_indices(*_load(save_synthetic(tmp_path, "f", t[:300], np.linspace(0.35, 1.6, 300), case,
+                                                outcome="failed")), MetricSettings())
+    assert failed["settling_time_s"] == NOT_SETTLED and failed["steady_state_error_deg"] == FAILED
+    assert failed["outcome"] == "failed" and failed["maximum_angle_deg"] == pytest.approx(math.degrees(1.6))
+
+
+def _load(files):
+    return load_run(*files)
+
+
+def test_five_index_table_reproduces_paper_table3_from_table2():
+    t2 = pd.read_csv(PAPER / "table2_threshold_indices.csv")
+    t2["settling_time_s"] = [NOT_SETTLED if np.isnan(v) else v for v in t2["settling_time_s"]]
+    t2["outcome"] = "completed"
+    t3 = five_index_table(t2, MetricSettings())
+    paper = pd.read_csv(PAPER / "table3_five_index.csv")
+    np.testing.assert_allclose(t3["five_index_cost"].astype(float), paper["five_index_cost"], atol=2e-4)
+    assert t3.loc[t3["selected"], "threshold_rad"].tolist() == [0.100]
+
+
+def test_five_index_table_leaves_failed_candidates_out():
+    t2 = pd.read_csv(PAPER / "table2_threshold_indices.csv")
+    t2["settling_time_s"] = [NOT_SETTLED if np.isnan(v) else v for v in t2["settling_time_s"]]
+    t2["outcome"] = ["completed"] * 4 + ["failed", "completed"]  # the paper's optimum fails
+    t3 = five_index_table(t2, MetricSettings())
+    assert t3.loc[4, "five_index_cost"] == FAILED and not t3.loc[4, "selected"]
+    assert t3["selected"].sum() == 1 and t3.loc[t3["selected"], "threshold_rad"].item() != 0.100
+
+
+def test_mass_fit_on_paper_table4_gives_eq45():
+    t4 = pd.read_csv(PAPER / "table4_sensitivity.csv").assign(outcome="completed")
+    fit = mass_threshold_fit(t4).iloc[0]
+    assert fit["intercept_rad"] == pytest.approx(0.212, abs=5e-4)
+    assert fit["slope_rad"] == pytest.approx(-0.110, abs=5e-4)
+    assert fit["r_squared"] == pytest.approx(0.945, abs=5e-4)
+    assert fit["n_points"] == 5
+
+
+def test_mass_fit_of_constant_optimum_is_undefined_not_nan():
+    t4 = pd.DataFrame({"parameter": ["m_p"] * 3, "factor": [0.9, 1.0, 1.1], "optimal_threshold_rad": [0.1] * 3,
+                       "outcome": "completed"})
+    fit = mass_threshold_fit(t4).iloc[0]
+    assert fit["slope_rad"] == 0.0 and fit["r_squared"].startswith("undefined")
+
+
+def test_remark():
+    c = [0.08, 0.09, 0.10, 0.11, 0.12]
+    assert remark(1.0, 0.10, c) == "nominal"
+    assert remark(0.8, 0.12, c) == "upper boundary"
+    assert remark(1.2, 0.08, c) == "lower boundary"
+    assert remark(1.1, 0.09, c) == ""
+
+
+def test_sensitivity_table_picks_minimum_j5_per_factor(tmp_path):
+    """Two candidates per factor: the one that settles faster with smaller errors must win."""
+    t = np.linspace(0, 10, 1001)
+    groups = []
+    for parameter, factor, good in (("m_p", 0.9, 0.09), ("m_p", 1.1, 0.10)):
+        runs = []
+        for sw in (0.09, 0.10):
+            rate = 3.0 if sw == good else 1.0
+            case = Case(controller="hybrid", theta0_deg=20.0, theta_sw=sw, mass_factor=factor)
+            runs.append(save_synthetic(tmp_path, f"{factor}_{sw}", t,
+                                       math.radians(20) * np.exp(-rate * t) + 1e-4 * (sw != good), case))
+        groups.append({"parameter": parameter, "factor": factor, "runs": runs})
+    table4, cands = sensitivity_table(groups, CFG)
+    assert table4["optimal_threshold_rad"].tolist() == [0.09, 0.10]
+    assert len(cands) == 4 and cands["selected"].sum() == 2
