@@ -1,11 +1,16 @@
 # Helpers of the workflow: config validation, the config subsets each rule depends on (its params),
 # the package source files each rule's code depends on (its code inputs), file names of the cases.
 import copy
+import os
 
 from snakemake.utils import validate
 
-
 validate(config, schema="../schemas/config.schema.yaml")
+
+
+# One software environment for every rule: the hybridbalance package and its dependencies.
+ENV = "../envs/hybridbalance.yaml"
+
 
 STUDIES = config["studies"]
 SRC = "src/hybridbalance/"
@@ -160,13 +165,18 @@ def sensitivity_groups():
     for parameter in ("m_p", "L"):
         for f in s["factors"]:
             mass, length = (f, 1) if parameter == "m_p" else (1, f)
-            runs = [[threshold_run(mass, length, c, e) for e in ("csv", "json")] for c in s["candidates"]]
+            runs = [
+                [threshold_run(mass, length, c, e) for e in ("csv", "json")]
+                for c in s["candidates"]
+            ]
             groups.append({"parameter": parameter, "factor": float(f), "runs": runs})
     return groups
 
 
 def sensitivity_runs(ext):
-    files = [r[0 if ext == "csv" else 1] for g in sensitivity_groups() for r in g["runs"]]
+    files = [
+        r[0 if ext == "csv" else 1] for g in sensitivity_groups() for r in g["runs"]
+    ]
     return list(dict.fromkeys(files))
 
 
@@ -176,20 +186,29 @@ def angle_run(controller, angle, ext="csv"):
 
 def large_angle_runs(ext):
     s = STUDIES["large_angle"]
-    return [angle_run(c, a, ext) for a in s["initial_angles_deg"] for c in s["controllers"]]
+    return [
+        angle_run(c, a, ext) for a in s["initial_angles_deg"] for c in s["controllers"]
+    ]
 
 
 def smc_runs(ext):
-    return [angle_run("smc", a, ext) for a in STUDIES["smc_benchmark"]["initial_angles_deg"]]
+    return [
+        angle_run("smc", a, ext) for a in STUDIES["smc_benchmark"]["initial_angles_deg"]
+    ]
 
 
 def recoverability_runs(ext):
     s = STUDIES["smc_benchmark"]
-    return [angle_run(c, a, ext) for c in s["controllers"] for a in s["initial_angles_deg"]]
+    return [
+        angle_run(c, a, ext) for c in s["controllers"] for a in s["initial_angles_deg"]
+    ]
 
 
 def disturbance_runs(kind, ext):
-    return [f"results/runs/{kind}/{fmt_num(m)}N.{ext}" for m in STUDIES[kind]["magnitudes_N"]]
+    return [
+        f"results/runs/{kind}/{fmt_num(m)}N.{ext}"
+        for m in STUDIES[kind]["magnitudes_N"]
+    ]
 
 
 def timing_runs(controller, ext):
@@ -203,7 +222,9 @@ def figure(slug):
 
 def all_artifacts():
     tables = [f"results/tables/{t}.csv" for t in RENDERED_TABLES]
-    rendered = [f"paper_figures/{t}.{e}" for t in RENDERED_TABLES for e in ("md", "tex")]
+    rendered = [
+        f"paper_figures/{t}.{e}" for t in RENDERED_TABLES for e in ("md", "tex")
+    ]
     figures = [
         f
         for slug in (

@@ -12,6 +12,8 @@ rule initial_angle_run:
         "logs/initial_angle_run/{controller}_{angle}deg.log",
     benchmark:
         "benchmarks/out/initial_angle_run/{controller}_{angle}deg.tsv"
+    conda:
+        ENV
     params:
         cfg=lambda w: run_config(w.controller),
         duration=STUDIES["large_angle"]["duration"],
@@ -28,6 +30,8 @@ rule table5_large_angle:
         table5="results/tables/table5_large_angle.csv",
     log:
         "logs/table5_large_angle/table5_large_angle.log",
+    conda:
+        ENV
     params:
         cfg=subconfig("metrics"),
     script:
@@ -46,6 +50,8 @@ rule smc_tables:
         table7="results/tables/table7_recoverability.csv",
     log:
         "logs/smc_tables/smc_tables.log",
+    conda:
+        ENV
     params:
         cfg=subconfig("metrics"),
         controllers=STUDIES["smc_benchmark"]["controllers"],
@@ -71,5 +77,7 @@ rule fig5_large_angle:
         ),
     log:
         "logs/fig5_large_angle/fig5_large_angle.log",
+    conda:
+        ENV
     script:
         "../scripts/fig5_large_angle.py"

@@ -11,6 +11,8 @@ rule disturbance_run:
         "logs/disturbance_run/{kind}_{force}N.log",
     benchmark:
         "benchmarks/out/disturbance_run/{kind}_{force}N.tsv"
+    conda:
+        ENV
     params:
         cfg=lambda w: run_config("hybrid", f"studies.{w.kind}"),
     script:
@@ -26,6 +28,8 @@ rule pulse_disturbance_table:
         table="results/tables/pulse_disturbance.csv",
     log:
         "logs/pulse_disturbance_table/pulse_disturbance_table.log",
+    conda:
+        ENV
     params:
         cfg=subconfig("studies.pulse.recovery_band_fraction"),
     script:
@@ -41,6 +45,8 @@ rule step_disturbance_table:
         table="results/tables/step_disturbance.csv",
     log:
         "logs/step_disturbance_table/step_disturbance_table.log",
+    conda:
+        ENV
     script:
         "../scripts/step_disturbance_table.py"
 
@@ -63,6 +69,8 @@ rule figA1_pulse_disturbance:
         ),
     log:
         "logs/figA1_pulse_disturbance/figA1_pulse_disturbance.log",
+    conda:
+        ENV
     script:
         "../scripts/figA1_pulse_disturbance.py"
 
@@ -85,5 +93,7 @@ rule figD1_step_disturbance:
         ),
     log:
         "logs/figD1_step_disturbance/figD1_step_disturbance.log",
+    conda:
+        ENV
     script:
         "../scripts/figD1_step_disturbance.py"

@@ -3,13 +3,19 @@
 
 rule linearisation_error:
     input:
-        code=code("studies/linearisation.py", "model.py", "controllers/lqr.py", "config.py"),
+        code=code(
+            "studies/linearisation.py", "model.py", "controllers/lqr.py", "config.py"
+        ),
     output:
         table="results/tables/fig3_linearisation_error.csv",
     log:
         "logs/linearisation_error/linearisation_error.log",
+    conda:
+        ENV
     params:
-        cfg=subconfig("parameters", "model", "simulation.u_max", "lqr", "studies.linearisation"),
+        cfg=subconfig(
+            "parameters", "model", "simulation.u_max", "lqr", "studies.linearisation"
+        ),
     script:
         "../scripts/linearisation_error.py"
 
@@ -31,6 +37,8 @@ rule fig3_linearisation_error:
         ),
     log:
         "logs/fig3_linearisation_error/fig3_linearisation_error.log",
+    conda:
+        ENV
     params:
         cfg=subconfig("studies.linearisation"),
     script:

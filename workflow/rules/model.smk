@@ -8,6 +8,8 @@ rule table1_parameters:
         table="results/tables/table1_parameters.csv",
     log:
         "logs/table1_parameters/table1_parameters.log",
+    conda:
+        ENV
     params:
         cfg=subconfig("parameters"),
     script:
@@ -18,10 +20,20 @@ rule fig1_model:
     input:
         code=code("figures/fig1_model.py", "figures/style.py", "config.py"),
     output:
-        pdf=report("paper_figures/fig1_model.pdf", caption="../report/fig1_model.rst", category="Model"),
-        png=report("paper_figures/fig1_model.png", caption="../report/fig1_model.rst", category="Model"),
+        pdf=report(
+            "paper_figures/fig1_model.pdf",
+            caption="../report/fig1_model.rst",
+            category="Model",
+        ),
+        png=report(
+            "paper_figures/fig1_model.png",
+            caption="../report/fig1_model.rst",
+            category="Model",
+        ),
     log:
         "logs/fig1_model/fig1_model.log",
+    conda:
+        ENV
     params:
         cfg=subconfig("parameters"),
     script:
@@ -32,10 +44,20 @@ rule fig2_framework:
     input:
         code=code("figures/fig2_framework.py", "figures/blocks.py", "figures/style.py"),
     output:
-        pdf=report("paper_figures/fig2_framework.pdf", caption="../report/fig2_framework.rst", category="Model"),
-        png=report("paper_figures/fig2_framework.png", caption="../report/fig2_framework.rst", category="Model"),
+        pdf=report(
+            "paper_figures/fig2_framework.pdf",
+            caption="../report/fig2_framework.rst",
+            category="Model",
+        ),
+        png=report(
+            "paper_figures/fig2_framework.png",
+            caption="../report/fig2_framework.rst",
+            category="Model",
+        ),
     log:
         "logs/fig2_framework/fig2_framework.log",
+    conda:
+        ENV
     params:
         cfg=subconfig("hybrid.theta_sw", "simulation.u_max"),
     script:
@@ -44,12 +66,24 @@ rule fig2_framework:
 
 rule fig4_signal_flow:
     input:
-        code=code("figures/fig4_signal_flow.py", "figures/blocks.py", "figures/style.py"),
+        code=code(
+            "figures/fig4_signal_flow.py", "figures/blocks.py", "figures/style.py"
+        ),
     output:
-        pdf=report("paper_figures/fig4_signal_flow.pdf", caption="../report/fig4_signal_flow.rst", category="Model"),
-        png=report("paper_figures/fig4_signal_flow.png", caption="../report/fig4_signal_flow.rst", category="Model"),
+        pdf=report(
+            "paper_figures/fig4_signal_flow.pdf",
+            caption="../report/fig4_signal_flow.rst",
+            category="Model",
+        ),
+        png=report(
+            "paper_figures/fig4_signal_flow.png",
+            caption="../report/fig4_signal_flow.rst",
+            category="Model",
+        ),
     log:
         "logs/fig4_signal_flow/fig4_signal_flow.log",
+    conda:
+        ENV
     params:
         cfg=subconfig("simulation.sample_time", "simulation.max_substep"),
     script:

@@ -11,6 +11,8 @@ rule render_table:
         tex="paper_figures/{table}.tex",
     log:
         "logs/render_table/{table}.log",
+    conda:
+        ENV
     params:
         caption=lambda w: RENDERED_TABLES[w.table],
     script:
@@ -36,7 +38,9 @@ rule paper_consistency:
         audit="results/audit/paper_consistency.csv",
     log:
         "logs/paper_consistency/paper_consistency.log",
+    conda:
+        ENV
     params:
-        paper_dir="config/paper",
+        paper_dir=lambda w, input: os.path.dirname(input.paper[0]),
     script:
         "../scripts/paper_consistency.py"

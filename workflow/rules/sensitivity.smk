@@ -6,13 +6,20 @@ rule sensitivity_tables:
     input:
         trajectories=sensitivity_runs("csv"),
         metas=sensitivity_runs("json"),
-        code=code("studies/sensitivity.py", "studies/threshold.py", "studies/cases.py", "metrics.py"),
+        code=code(
+            "studies/sensitivity.py",
+            "studies/threshold.py",
+            "studies/cases.py",
+            "metrics.py",
+        ),
     output:
         table4="results/tables/table4_sensitivity.csv",
         candidates="results/tables/table4_sensitivity_candidates.csv",
         fit="results/tables/eq45_mass_threshold_fit.csv",
     log:
         "logs/sensitivity_tables/sensitivity_tables.log",
+    conda:
+        ENV
     params:
         cfg=subconfig("metrics"),
         groups=sensitivity_groups(),
@@ -39,5 +46,7 @@ rule eq45_mass_threshold_fit_figure:
         ),
     log:
         "logs/eq45_mass_threshold_fit_figure/eq45_mass_threshold_fit_figure.log",
+    conda:
+        ENV
     script:
         "../scripts/eq45_fit_figure.py"

@@ -12,6 +12,8 @@ rule threshold_run:
         "logs/threshold_run/m{mass}_L{length}_sw{theta_sw}.log",
     benchmark:
         "benchmarks/out/threshold_run/m{mass}_L{length}_sw{theta_sw}.tsv"
+    conda:
+        ENV
     params:
         cfg=threshold_run_config,
     script:
@@ -28,6 +30,8 @@ rule threshold_tables:
         table3="results/tables/table3_five_index.csv",
     log:
         "logs/threshold_tables/threshold_tables.log",
+    conda:
+        ENV
     params:
         cfg=subconfig("metrics"),
     script:

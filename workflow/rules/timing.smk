@@ -13,6 +13,8 @@ rule timing_trial:
         "logs/timing_trial/{controller}_trial{trial}.log",
     benchmark:
         "benchmarks/out/timing_trial/{controller}_trial{trial}.tsv"
+    conda:
+        ENV
     threads: workflow.cores
     params:
         cfg=lambda w: run_config(
@@ -33,5 +35,7 @@ rule timing_table:
         table="results/tables/tableB1_timing.csv",
     log:
         "logs/timing_table/timing_table.log",
+    conda:
+        ENV
     script:
         "../scripts/timing_table.py"

@@ -1,0 +1,204 @@
+# Beyond the paper (issue 8): recoverable-region map (largest recoverable initial angle against the
+# torque bound) and Monte-Carlo robustness (occupant mass, friction, sensor noise, pulse; fixed and
+# Eq. 45 mass-adaptive threshold). One job per (controller, u_max) and one per Monte-Carlo chunk, so
+# -c2 and SLURM spread them; aggregate rules combine the jobs.
+
+ROBUSTNESS_CODE = [
+    *SIMULATION_CODE,
+    *CONTROLLER_CODE["hybrid"],
+    "controllers/smc.py",
+    "plants/contact.py",
+    "studies/threshold.py",
+    "studies/recoverable.py",
+]
+RECOVERABLE_KEYS = [
+    f"studies.recoverable.{k}"
+    for k in ("angle_min_deg", "angle_max_deg", "tolerance_deg", "duration", "plant")
+]
+MONTECARLO_RUN_SECTIONS = [
+    "parameters",
+    "model",
+    "simulation",
+    "metrics",
+    "lqr",
+    "nmpc",
+    "hybrid",
+    "smc",
+    "contact",
+    "studies.montecarlo",
+]
+
+
+def recoverable_jobs():
+    s = STUDIES["recoverable"]
+    return [
+        f"results/robustness/recoverable/{c}_umax{fmt_num(u)}Nm.json"
+        for c in s["controllers"]
+        for u in s["u_max_values"]
+    ]
+
+
+def montecarlo_chunks():
+    n = STUDIES["montecarlo"]["n_chunks"]
+    return [f"results/robustness/montecarlo/chunk{k}.csv" for k in range(n)]
+
+
+def robustness_artifacts():
+    return [
+        "results/tables/recoverable_angle_vs_torque.csv",
+        "results/tables/recoverable_monotonicity_check.csv",
+        *figure("fig_recoverable_angle_vs_torque"),
+        "results/tables/montecarlo_success.csv",
+        "results/tables/montecarlo_settling.csv",
+        *figure("fig_montecarlo_robustness"),
+    ]
+
+
+rule robustness_recoverable_job:
+    input:
+        code=code(*ROBUSTNESS_CODE),
+    output:
+        row="results/robustness/recoverable/{controller}_umax{u_max}Nm.json",
+    log:
+        "logs/robustness_recoverable_job/{controller}_umax{u_max}Nm.log",
+    benchmark:
+        "benchmarks/out/robustness_recoverable_job/{controller}_umax{u_max}Nm.tsv"
+    wildcard_constraints:
+        u_max=r"\d+(\.\d+)?",
+    conda:
+        ENV
+    params:
+        cfg=lambda w: run_config(
+            w.controller, *RECOVERABLE_KEYS, drop=["simulation.u_max"]
+        ),
+    script:
+        "../scripts/robustness_recoverable_job.py"
+
+
+rule robustness_recoverable_table:
+    input:
+        rows=recoverable_jobs(),
+        code=code("studies/recoverable.py"),
+    output:
+        table="results/tables/recoverable_angle_vs_torque.csv",
+    log:
+        "logs/robustness_recoverable_table/robustness_recoverable_table.log",
+    conda:
+        ENV
+    script:
+        "../scripts/robustness_recoverable_table.py"
+
+
+rule robustness_monotonicity_check:
+    input:
+        code=code(*ROBUSTNESS_CODE),
+    output:
+        table="results/tables/recoverable_monotonicity_check.csv",
+    log:
+        "logs/robustness_monotonicity_check/robustness_monotonicity_check.log",
+    benchmark:
+        "benchmarks/out/robustness_monotonicity_check/robustness_monotonicity_check.tsv"
+    conda:
+        ENV
+    params:
+        cfg=run_config(
+            STUDIES["recoverable"]["check_controller"],
+            *RECOVERABLE_KEYS,
+            "studies.recoverable.check_controller",
+            "studies.recoverable.check_u_max",
+            "studies.recoverable.check_step_deg",
+        ),
+    script:
+        "../scripts/robustness_monotonicity_check.py"
+
+
+rule robustness_recoverable_figure:
+    input:
+        table="results/tables/recoverable_angle_vs_torque.csv",
+        code=code("figures/robustness.py", "figures/style.py"),
+    output:
+        pdf=report(
+            "paper_figures/fig_recoverable_angle_vs_torque.pdf",
+            caption="../report/robustness_recoverable.rst",
+            category="Robustness",
+        ),
+        png=report(
+            "paper_figures/fig_recoverable_angle_vs_torque.png",
+            caption="../report/robustness_recoverable.rst",
+            category="Robustness",
+        ),
+    log:
+        "logs/robustness_recoverable_figure/robustness_recoverable_figure.log",
+    conda:
+        ENV
+    params:
+        u_max=config["simulation"]["u_max"],
+    script:
+        "../scripts/robustness_recoverable_figure.py"
+
+
+rule robustness_montecarlo_chunk:
+    input:
+        code=code(*ROBUSTNESS_CODE, "studies/montecarlo.py"),
+    output:
+        chunk="results/robustness/montecarlo/chunk{chunk}.csv",
+    log:
+        "logs/robustness_montecarlo_chunk/chunk{chunk}.log",
+    benchmark:
+        "benchmarks/out/robustness_montecarlo_chunk/chunk{chunk}.tsv"
+    wildcard_constraints:
+        chunk=r"\d+",
+    conda:
+        ENV
+    params:
+        cfg=subconfig(
+            *MONTECARLO_RUN_SECTIONS,
+            drop=[
+                "studies.montecarlo.confidence",
+                "studies.montecarlo.mass_bin_edges",
+            ],
+        ),
+    script:
+        "../scripts/robustness_montecarlo_chunk.py"
+
+
+rule robustness_montecarlo_aggregate:
+    input:
+        chunks=montecarlo_chunks(),
+        code=code("studies/montecarlo.py", "studies/recoverable.py", "config.py"),
+    output:
+        samples="results/robustness/montecarlo/samples.csv",
+        success="results/tables/montecarlo_success.csv",
+        settling="results/tables/montecarlo_settling.csv",
+    log:
+        "logs/robustness_montecarlo_aggregate/robustness_montecarlo_aggregate.log",
+    conda:
+        ENV
+    params:
+        cfg=subconfig("studies.montecarlo"),
+    script:
+        "../scripts/robustness_montecarlo_aggregate.py"
+
+
+rule robustness_montecarlo_figure:
+    input:
+        samples="results/robustness/montecarlo/samples.csv",
+        success="results/tables/montecarlo_success.csv",
+        code=code("figures/robustness.py", "figures/style.py"),
+    output:
+        pdf=report(
+            "paper_figures/fig_montecarlo_robustness.pdf",
+            caption="../report/robustness_montecarlo.rst",
+            category="Robustness",
+        ),
+        png=report(
+            "paper_figures/fig_montecarlo_robustness.png",
+            caption="../report/robustness_montecarlo.rst",
+            category="Robustness",
+        ),
+    log:
+        "logs/robustness_montecarlo_figure/robustness_montecarlo_figure.log",
+    conda:
+        ENV
+    script:
+        "../scripts/robustness_montecarlo_figure.py"

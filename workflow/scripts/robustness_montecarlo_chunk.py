@@ -1,0 +1,8 @@
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")
+
+"""Monte-Carlo robustness: one chunk of samples (wall times go to the log)."""
+from hybridbalance.studies.montecarlo import run_chunk
+
+run_chunk(snakemake.params.cfg, int(snakemake.wildcards.chunk), snakemake.output.chunk, log=sys.stderr)
