@@ -40,7 +40,8 @@ def test_wilson_interval_edges_and_symmetry():
     lo, hi = wilson_interval(7, 10)
     lo2, hi2 = wilson_interval(3, 10)
     assert lo == pytest.approx(1 - hi2) and hi == pytest.approx(1 - lo2)
-    assert wilson_interval(10, 10)[1] == pytest.approx(1.0, abs=1e-15) and wilson_interval(10, 10)[0] < 0.8
+    assert wilson_interval(10, 10)[1] == 1.0 and wilson_interval(10, 10)[0] < 0.8
+    assert wilson_interval(0, 10)[0] == 0.0
     assert np.diff(wilson_interval(5, 10, 0.99)) > np.diff(wilson_interval(5, 10, 0.90))
     with pytest.raises(ValueError):
         wilson_interval(11, 10)

@@ -64,7 +64,7 @@ def plot_montecarlo_robustness(samples_csv: str | Path, success_csv: str | Path,
         p = pd.to_numeric(sub["success_probability"], errors="coerce").to_numpy(float)
         lo, hi = sub["ci_low"].to_numpy(float), sub["ci_high"].to_numpy(float)
         xs = x - 0.4 + width * (k + 0.5)
-        ax1.errorbar(xs, p, yerr=[np.nan_to_num(p - lo), np.nan_to_num(hi - p)], marker=_MARKERS.get(name, "o"),
+        ax1.errorbar(xs, p, yerr=[np.clip(np.nan_to_num(p - lo), 0, None), np.clip(np.nan_to_num(hi - p), 0, None)], marker=_MARKERS.get(name, "o"),
                      ms=4, capsize=2, linestyle="none", label=name)
     conf = float(success["confidence"].iloc[0]) if len(success) else 0.95
     ax1.set_xticks(x, [b if b == "all" else f"{b} kg" for b in bins])
