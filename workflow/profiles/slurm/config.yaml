@@ -21,19 +21,27 @@ latency-wait: 60
 # Resources every job asks for unless its rule (or set-resources below) says otherwise.
 #   mem_mb   memory per job in MB (sbatch --mem)
 #   runtime  wall-time limit in minutes (sbatch -t)
-#   cpus_per_task  cores per job (sbatch --cpus-per-task); Snakemake's `threads` overrides it
+# Cores: a rule's `threads` (default 1) becomes sbatch --cpus-per-task. Do not put cpus_per_task
+# here: an explicit cpus_per_task resource overrides `threads` for every rule.
 default-resources:
   mem_mb: 2000
   runtime: 60
-  cpus_per_task: 1
 
-# Per-rule overrides, `rule: {resource: value}`. The simulation rules are single-threaded Python
-# (one closed loop at a time), so they ask for one core; only rules that hold many runs in memory
-# or run long need more. The lead lists the project's rules in README.md next to this file.
-# set-resources:
-#   monte_carlo_chunk:
-#     mem_mb: 2000
-#     runtime: 120
+# With a cluster executor --cores does not limit how many jobs run (`jobs` does); it caps the threads
+# of one job and defines `workflow.cores`, which timing_trial uses as its thread count (Snakemake
+# stops with "Workflow requires a total number of cores to be defined" without it). 2 = the cores
+# of the reference machine the timing table is compared with.
+cores: 2
+
+# Per-rule overrides, `rule: {resource: value}` (string values are Python literals, hence the inner
+# quotes). The simulation rules are single-threaded Python (one closed loop at a time): one core each.
+set-resources:
+  # Wall-time measurements (Table B1): the whole node, so no other job shares its cores or caches.
+  timing_trial:
+    slurm_extra: "'--exclusive'"
+  # One Monte-Carlo chunk: n_samples / n_chunks closed loops in sequence; size chunks to minutes.
+  robustness_montecarlo_chunk:
+    runtime: 120
 
 # Resubmit a failed job once (node failures, preemption), then give up.
 retries: 1
