@@ -137,3 +137,10 @@ def test_sensitivity_table_picks_minimum_j5_per_factor(tmp_path):
     table4, cands = sensitivity_table(groups, CFG)
     assert table4["optimal_threshold_rad"].tolist() == [0.09, 0.10]
     assert len(cands) == 4 and cands["selected"].sum() == 2
+
+
+def test_mass_fit_with_failed_factors_is_an_outcome():
+    t4 = pd.DataFrame({"parameter": ["m_p"] * 2, "factor": [0.9, 1.1], "optimal_threshold_rad": ["failed"] * 2,
+                       "outcome": "failed"})
+    fit = mass_threshold_fit(t4).iloc[0]
+    assert fit["intercept_rad"] == FAILED and fit["n_points"] == 0

@@ -27,8 +27,9 @@ def plot_eq45_fit(table4_csv: str | Path, fit_csv: str | Path, paper_text_csv: s
             label="J5-optimal (this pipeline)")
     r2 = fit["r_squared"]
     r2_text = f"{r2:.3f}" if isinstance(r2, float) else str(r2)
-    ax.plot(x, fit["intercept_rad"] + fit["slope_rad"] * x, "-", color="tab:blue",
-            label=f"fit {fit['intercept_rad']:.3f} {fit['slope_rad']:+.3f} $\\rho_m$, $R^2$ = {r2_text}")
+    if isinstance(fit["intercept_rad"], float):  # 'failed' when fewer than two mass factors completed
+        ax.plot(x, fit["intercept_rad"] + fit["slope_rad"] * x, "-", color="tab:blue",
+                label=f"fit {fit['intercept_rad']:.3f} {fit['slope_rad']:+.3f} $\\rho_m$, $R^2$ = {r2_text}")
     ax.plot(x, a_p + b_p * x, "--", color="0.4", label=f"paper Eq. 45: {a_p:.3f} {b_p:+.3f} $\\rho_m$")
     ax.set_xlabel(r"mass factor $\rho_m = m_p / m_{p0}$")
     ax.set_ylabel(r"optimal $\theta_{sw}$ / rad")

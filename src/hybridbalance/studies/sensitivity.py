@@ -19,7 +19,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from hybridbalance.studies.cases import write_table
+from hybridbalance.studies.cases import FAILED, write_table
 from hybridbalance.studies.threshold import five_index_table, indices_table, metric_settings
 
 __all__ = ["SENSITIVITY_DEFAULTS", "sensitivity_table", "mass_threshold_fit", "write_sensitivity_tables", "remark"]
@@ -95,13 +95,14 @@ def mass_threshold_fit(table4: pd.DataFrame) -> pd.DataFrame:
     Returns one row ``intercept_rad, slope_rad, r_squared, n_points``. ``R^2 = 1 - SS_res /
     SS_tot``; when every optimum is the same (``SS_tot = 0``) R^2 is undefined and is
     written as the string 'undefined (constant optimum)', never NaN. Failed factors are
-    left out of the fit.
+    left out of the fit; with fewer than two completed factors every entry is 'failed'.
     """
     m = table4[(table4["parameter"] == "m_p") & (table4["outcome"] == "completed")]
     x = m["factor"].to_numpy(float)
     y = m["optimal_threshold_rad"].to_numpy(float)
-    if x.size < 2:
-        raise ValueError(f"Eq. 45 fit needs at least two completed mass factors, got {x.size}")
+    if x.size < 2:  # a study whose runs failed is an outcome, not an exception
+        return pd.DataFrame([{"intercept_rad": FAILED, "slope_rad": FAILED, "r_squared": FAILED,
+                              "n_points": int(x.size)}])
     slope, intercept = np.polyfit(x, y, 1)
     resid = y - (intercept + slope * x)
     ss_tot = float(np.sum((y - y.mean()) ** 2))
