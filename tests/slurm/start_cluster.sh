@@ -153,9 +153,14 @@ done
 
 # ---- daemons ------------------------------------------------------------------------------------
 # -i: ignore (stale) state from an earlier run in the same STATE_DIR.
+# A daemon answering is not enough: it must be ours (a leftover cluster on the same ports would
+# answer the ping too), so its pid file must name a live process.
+own_daemon() { [ -s "$STATE_DIR/run/$1.pid" ] && kill -0 "$(cat "$STATE_DIR/run/$1.pid")"; }
 slurmctld -f "$SLURM_CONF" -i
 wait_for "slurmctld" scontrol ping
+wait_for "slurmctld pid file" own_daemon slurmctld
 slurmd -f "$SLURM_CONF"
+wait_for "slurmd pid file" own_daemon slurmd
 node_idle() { sinfo --noheader --nodes="$HOST" --format=%t | grep -qx idle; }
 wait_for "node $HOST idle" node_idle
 echo "SLURM test cluster up: node $HOST idle; source $STATE_DIR/env.sh"
