@@ -303,7 +303,7 @@ def _snapshot(root: Path) -> dict[str, tuple[int, int]]:
 @pytest.mark.slow
 @pytest.mark.slurm
 @pytest.mark.pipeline
-def test_pipeline_through_slurm(slurm_cluster, tmp_path):
+def test_pipeline_through_slurm(request, tmp_path):
     """The project's Monte-Carlo target(s) give the same results through SLURM as locally.
 
     Each run works in its own copy of the repository (the installed `hybridbalance` package is
@@ -314,6 +314,8 @@ def test_pipeline_through_slurm(slurm_cluster, tmp_path):
     missing -= _rules_in_snakefile()
     if missing:
         pytest.skip(f"pipeline rule(s) not in the Snakefile yet: {', '.join(sorted(missing))}")
+    # Only now the cluster: a skip above should not cost a cluster start.
+    slurm_cluster = request.getfixturevalue("slurm_cluster")
 
     args = [*PIPELINE_EXTRA_ARGS, "--forcerun", *PIPELINE_FORCERUN]
     produced = {}
