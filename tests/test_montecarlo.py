@@ -120,7 +120,7 @@ def test_samples_within_ranges():
     assert 30 <= mass.min() and mass.max() <= 120 and mass.std() > 15
     assert 0.1 <= mu.min() and mu.max() <= 1.0
     assert abs(pulse).max() <= 80 and (pulse > 0).any() and (pulse < 0).any()
-    assert all(1.0 <= d.pulse_onset <= 3.0 and 5.0 <= d.theta0_deg <= 25.0 for d in draws)
+    assert all(1.0 <= d.pulse_onset <= 3.0 and 5.0 <= d.theta0_deg <= 15.0 for d in draws)
 
 
 class _Recorder:

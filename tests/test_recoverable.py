@@ -119,3 +119,19 @@ def test_combine_recoverable_sorts_and_keeps_censored_as_text(tmp_path):
     back = pd.read_csv(out, keep_default_na=False)
     assert back.loc[1, "first_failed_angle_deg"] == "none"
     assert not back.isna().any().any()
+
+
+def test_job_output_is_reproducible(tmp_path):
+    """Identical jobs give byte-identical JSON (wall time goes to the log only)."""
+    import io
+
+    from hybridbalance.studies.recoverable import run_recoverable_job
+
+    cfg = {"studies": {"recoverable": {"tolerance_deg": 8.0, "duration": 2.0}}}
+    log = io.StringIO()
+    a, b = tmp_path / "a.json", tmp_path / "b.json"
+    run_recoverable_job(cfg, "smc", 80.0, a, log=log)
+    run_recoverable_job(cfg, "smc", 80.0, b, log=log)
+    assert a.read_bytes() == b.read_bytes()
+    assert "wall_time_s" not in json.loads(a.read_text())
+    assert "runs in" in log.getvalue()

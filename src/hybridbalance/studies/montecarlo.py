@@ -126,8 +126,10 @@ class OccupantMassModel:
 class MonteCarloSettings:
     """Settings of the Monte-Carlo study (config section ``studies.montecarlo``)."""
 
-    n_samples: int = 200
-    """Number of samples (each run once per controller variant)."""
+    n_samples: int = 40
+    """Number of samples (each run once per controller variant). 40 keeps the default pipeline
+    short (~2 s per sample for the four default variants); the Wilson half-width is then up
+    to 0.15, use 10^3-10^5 on a cluster."""
     n_chunks: int = 2
     """Number of jobs the samples are split into (contiguous blocks)."""
     seed: int = 20260513
@@ -143,8 +145,9 @@ class MonteCarloSettings:
     """Occupant mass, uniform (kg)."""
     friction_range: tuple[float, float] = (0.1, 1.0)
     """Wheel-ground friction coefficient, log-uniform (-): wet/icy to dry."""
-    initial_angle_range_deg: tuple[float, float] = (5.0, 25.0)
-    """Initial pitch, uniform (deg), at rest."""
+    initial_angle_range_deg: tuple[float, float] = (5.0, 15.0)
+    """Initial pitch, uniform (deg), at rest. The lower end keeps the 5 % band (0.25 deg)
+    above the noise-driven jitter; above 5.7 deg (0.1 rad) the hybrid starts in NMPC."""
     pulse_max: float = 80.0
     """Pulse magnitude uniform in [0, pulse_max] with a random sign (N); 80 N is the paper's largest."""
     pulse_onset_range: tuple[float, float] = (1.0, 3.0)

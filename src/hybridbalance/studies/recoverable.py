@@ -38,6 +38,7 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -68,7 +69,7 @@ __all__ = [
 ]
 
 TABLE_COLUMNS = ["controller", "u_max_Nm", "recoverable_angle_deg", "first_failed_angle_deg", "status",
-                 "tolerance_deg", "duration_s", "simulations", "wall_time_s"]
+                 "tolerance_deg", "duration_s", "simulations"]
 
 
 @dataclass(frozen=True)
@@ -77,15 +78,18 @@ class RecoverableSettings:
 
     controllers: tuple[str, ...] = ("lqr", "nmpc", "hybrid", "smc")
     """Controllers mapped (names of :data:`hybridbalance.controllers.CONTROLLERS`)."""
-    u_max_values: tuple[float, ...] = (40.0, 60.0, 80.0, 100.0, 120.0)
-    """Torque bounds swept (N m per wheel); bracket the pipeline default of 80 N m."""
+    u_max_values: tuple[float, ...] = (40.0, 80.0, 120.0)
+    """Torque bounds swept (N m per wheel); bracket the pipeline default of 80 N m. Three
+    values keep the default pipeline short (one NMPC job is ~30 s); add 60 and 100 for a
+    finer curve."""
     angle_min_deg: float = 0.0
     """Lower bisection bound (deg). 0 deg is the equilibrium, recovered by definition
     (nothing to recover), so it is not simulated; a positive bound is simulated."""
     angle_max_deg: float = 89.0
     """Upper bisection bound (deg), below the 90 deg overturn angle."""
-    tolerance_deg: float = 0.5
-    """Bisection stops when the recovered/failed bracket is at most this wide (deg)."""
+    tolerance_deg: float = 1.0
+    """Bisection stops when the recovered/failed bracket is at most this wide (deg); 1 deg is
+    finer than the 5 deg steps of Tables 6-7 at 8 runs per job."""
     duration: float = 4.0
     """Simulated time of each recoverability run (s); short because NMPC is slow (module docstring)."""
     plant: str = "ode"
@@ -258,9 +262,16 @@ def monotonicity_violations(scan: Sequence[tuple[float, bool]]) -> int:
     return sum(1 for a, ok in scan if ok and a > first)
 
 
-def run_recoverable_job(cfg: Mapping[str, Any], controller_name: str, u_max: float, out_json: str | Path) -> dict:
-    """One pipeline job: the row of ``(controller, u_max)`` written as JSON."""
+def run_recoverable_job(cfg: Mapping[str, Any], controller_name: str, u_max: float, out_json: str | Path,
+                        log=sys.stderr) -> dict:
+    """One pipeline job: the row of ``(controller, u_max)`` written as JSON.
+
+    The wall time goes to ``log``, not to the JSON, so identical runs give identical files.
+    """
     row = recoverable_angle(controller_name, u_max, cfg)
+    wall = row.pop("wall_time_s")
+    print(f"{controller_name} u_max={u_max:g} N m: {row['recoverable_angle_deg']:.4g} deg ({row['status']}), "
+          f"{row['simulations']} runs in {wall:.2f} s", file=log)
     Path(out_json).parent.mkdir(parents=True, exist_ok=True)
     Path(out_json).write_text(json.dumps(row, indent=2, sort_keys=True) + "\n")
     return row
