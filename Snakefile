@@ -16,6 +16,8 @@ include: "workflow/rules/sensitivity.smk"
 include: "workflow/rules/comparison.smk"
 include: "workflow/rules/disturbance.smk"
 include: "workflow/rules/timing.smk"
+include: "workflow/rules/friction.smk"
+include: "workflow/rules/prototype.smk"
 include: "workflow/rules/report.smk"
 
 

@@ -19,9 +19,11 @@ model:
   body_reaction_torque: false
 
 simulation:
-  # Control period. Paper silent. 10 ms (100 Hz) is a common balance-loop rate for wheeled inverted
-  # pendulums and leaves the NMPC solver time on this machine.
-  sample_time: 0.01  # s
+  # Control period. Paper silent. 20 ms (50 Hz): a usual balance-loop rate for a wheeled inverted
+  # pendulum of this size (pitch time constant 1/omega0 = 0.19 s), and it lets the NMPC horizon cover
+  # the whole recovery (1 s = 50 samples) at a solve time of a few ms. At 10 ms the same 50-sample
+  # horizon (0.5 s) is too short and the NMPC overturns from 35-45 deg.
+  sample_time: 0.02  # s
   # Single-wheel torque bound |u| <= u_max. Paper silent (Eq. 40 names u_min/u_max only). 80 N m per wheel is
   # the order of the peak torque of a geared wheelchair hub motor (typical 24 V drives: ~30-40 N m rated,
   # 60-100 N m peak); LQR alone needs > ~55 N m to recover from 45 deg on the paper's model, as Table 5
@@ -46,12 +48,46 @@ hybrid:              # Eq. 34
   # The remaining hybrid keys (hysteresis, mass_adaptive, adaptive_intercept, adaptive_slope) take their
   # defaults (HybridSettings): the paper's Eq. 34 without hysteresis, fixed threshold.
 
-# TODO(lead): controller and plant sections reported by their helpers. The schema accepts any keys here
-# for now (the package's settings dataclasses still reject unknown keys by name).
-nmpc: {}
-smc: {}
-contact: {}
-prototype: {}
+nmpc:                # Sect. 3.3, Eqs. 38-40 (every key: hybridbalance.controllers.nmpc.NMPCSettings)
+  Q: [500.0, 1000.0, 50.0, 300.0]  # Eq. 39
+  R: 0.1                           # Eq. 39
+  # Paper silent. Without a terminal term (Eq. 38 has none) the horizon must cover the recovery: from
+  # 45 deg at 80 N m, N_p = 20 and 30 (0.4, 0.6 s) overturn, 40 recovers in 3.56 s, 50 in 2.77 s
+  # (hybridbalance.studies.horizon). 50 samples x 0.02 s = 1.0 s, the shortest with a margin.
+  horizon: 50                      # samples
+  terminal_weight: 0.0             # -, 0 = Eq. 38 as printed
+  input_interpolation: linear      # u_m = (u_k + u_k+1)/2 as around Eq. 46 (the plant holds u: documented)
+  # Fastest configuration that meets the accuracy target in benchmarks/nmpc_speed.py (README).
+  solver: sqpmethod
+  qpsol: qrqp
+  expand: true
+  warm_start: true
+  fallback: shifted_plan           # a failed solve applies the shifted previous plan, else saturated LQR
+
+smc:                 # Sect. 4.3.2 benchmark; tuned over 15-35 deg by hybridbalance.studies.smc_tuning
+  surface_poles: [-1.0, -2.0, -3.0]  # 1/s, best mean J5 of a 144-candidate grid at u_max = 80 N m
+  switching_gain: 50.0               # rad/s^2
+  boundary_layer: 0.5                # rad/s, sat(s/phi) against chattering
+  proportional_gain: 5.0             # 1/s
+
+contact:             # pymunk contact plant (Table 8); the pipeline's other studies use the ODE plant
+  mu: 1.0            # -, default friction (dry rubber on concrete); Table 8 overrides it per case
+  max_substep: 0.001 # s, physics substep (brief's bound; 0.015 deg from the ODE model at mu = 1)
+  iterations: 50     # -, pymunk solver iterations: sticking slip 5e-6 m/s (5e-4 m/s at pymunk's 10)
+  collision_slop: 1.0e-6  # m, pymunk's default 0.1 is meant for pixels
+  slip_threshold: 0.001   # m/s, 200 x the residual slip of a sticking contact
+
+prototype:           # Sect. 4.3.7, Fig. 6
+  # Default: logs written by the simulated prototype twin (results/prototype/twin). To ingest real logs,
+  # point this at another manifest, e.g. config/examples/mcar_manifest.yaml (needs ../shared).
+  manifest: config/prototype_logs.yaml
+  root: null         # null = the manifest's own root
+
+prototype_twin:      # desktop-scale B570-class twin (hybridbalance.prototype.twin.TwinSettings defaults)
+  initial_tilts_deg: [25.0, 30.0, 35.0]  # deg, Sect. 4.3.7
+  duration: 5.0      # s logged per run
+  seed: 6            # -, run i uses seed + i
+  controller: hybrid
 
 studies:
   linearisation:     # Sect. 3.4.1, Fig. 3 (metric defined in hybridbalance.studies.linearisation)
@@ -117,3 +153,12 @@ studies:
     # Paper: "the same simulation conditions"; we take the hardest large-angle case, 45 deg, 10 s.
     initial_angle_deg: 45.0  # deg
     duration: 10.0   # s
+  friction:          # Sect. 4.3.6, Table 8, Fig. C1 (contact plant; hybrid with unchanged parameters)
+    coefficients: [0.03, 0.10, 0.30]  # -
+    controller: hybrid
+    # Paper silent. 10 deg, the step test's start. It lies above the friction-cone angle of mu = 0.03
+    # and 0.10 (2.5 and 8.3 deg: beyond it ground traction alone cannot right the body,
+    # hybridbalance.studies.friction.friction_cone_angle) and below that of mu = 0.30 (24.3 deg), so
+    # the table shows both regimes.
+    initial_angle_deg: 10.0  # deg
+    duration: 10.0     # s, paper: 10 s

@@ -4,18 +4,18 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from scipy.linalg import solve_continuous_are
 
 from hybridbalance.controllers.lqr import LQRController, LQRSettings, lqr_gain
 from hybridbalance.model import ModelOptions, linearise
 
 
 @pytest.mark.parametrize("opt", [ModelOptions(False), ModelOptions(True)])
-def test_gain_matches_scipy_riccati_and_is_hurwitz(params, opt):
+def test_gain_matches_python_control_lqr_and_is_hurwitz(params, opt):
+    import control
+
     A, B = linearise(params, opt)
     s = LQRSettings()
-    P = solve_continuous_are(A, B, np.diag(s.Q), np.atleast_2d(s.R))
-    K_ref = np.linalg.solve(np.atleast_2d(s.R), B.T @ P)
+    K_ref, _, _ = control.lqr(A, B, np.diag(s.Q), np.atleast_2d(s.R))
     K = lqr_gain(params, s, opt)
     np.testing.assert_allclose(K, K_ref, rtol=1e-8)
     assert np.all(np.linalg.eigvals(A - B @ K).real < 0)

@@ -72,6 +72,7 @@ RENDERED_TABLES = {
     "eq45_mass_threshold_fit": "Eq. 45 fit of the optimal threshold against rho_m.",
     "pulse_disturbance": "Pulse disturbances on the hybrid: peak deviation and recovery.",
     "step_disturbance": "Step disturbances on the hybrid: maximum post-step deviation.",
+    "table8_friction": "Table 8. Flat-ground friction test on the contact plant (with slip statistics).",
 }
 
 
@@ -84,6 +85,8 @@ wildcard_constraints:
     kind="pulse|step",
     force=r"-?\d+(\.\d+)?",
     trial=r"\d+",
+    mu=r"\d+\.\d\d\d",
+    tilt=r"\d+(\.\d+)?",
     table="|".join(RENDERED_TABLES),
 
 
@@ -216,6 +219,40 @@ def timing_runs(controller, ext):
     return [f"results/timing/{controller}_trial{i}.{ext}" for i in range(1, n + 1)]
 
 
+def friction_runs(ext):
+    return [
+        f"results/runs/friction/mu{float(m):.3f}.{ext}"
+        for m in STUDIES["friction"]["coefficients"]
+    ]
+
+
+PROTOTYPE = {"manifest": "config/prototype_logs.yaml", "root": None, **config.get("prototype", {})}
+
+
+def _prototype_manifest():
+    """The prototype manifest, parsed by the package (names the file and key on error)."""
+    from hybridbalance.prototype.manifest import load_manifest
+
+    return load_manifest(PROTOTYPE["manifest"], root=PROTOTYPE.get("root"))
+
+
+def prototype_log_files():
+    """The manifest's log files, relative to the working directory when inside it (so that the
+    twin's logs are matched to the prototype_twin rule's outputs)."""
+    files = []
+    for entry in _prototype_manifest().logs:
+        path = os.path.relpath(entry.path)
+        files.append(path if not path.startswith("..") else str(entry.path))
+    return files
+
+
+def prototype_outputs(ext):
+    return [
+        f"results/prototype/{entry.label}.{ext}"
+        for entry in _prototype_manifest().logs
+    ]
+
+
 def figure(slug):
     return [f"paper_figures/{slug}.pdf", f"paper_figures/{slug}.png"]
 
@@ -236,6 +273,8 @@ def all_artifacts():
             "figA1_pulse_disturbance",
             "figD1_step_disturbance",
             "eq45_mass_threshold_fit",
+            "figC1_friction",
+            "fig6_prototype",
         )
         for f in figure(slug)
     ]
@@ -243,5 +282,6 @@ def all_artifacts():
         "results/tables/fig3_linearisation_error.csv",
         "results/tables/table4_sensitivity_candidates.csv",
         "results/audit/paper_consistency.csv",
+        "results/tables/fig6_prototype_metrics.csv",
     ]
     return tables + rendered + figures + extra

@@ -108,25 +108,107 @@ properties:
       adaptive_slope: {type: number, description: "Slope b of Eq. 45 (rad).", default: -0.110, minimum: -2, maximum: 2}
 
   nmpc:
-    description: "NMPC settings (hybridbalance.controllers.nmpc.NMPCSettings). TODO(lead): list the keys; open until then."
+    description: "NMPC settings, Sect. 3.3 / Eqs. 38-40 (hybridbalance.controllers.nmpc.NMPCSettings)."
     type: object
-    additionalProperties: true
+    additionalProperties: false
     default: {}
+    properties:
+      Q:
+        type: array
+        description: "Diagonal of Q_n, state order (y, theta, ydot, thetadot) (-), Eq. 39."
+        default: [500.0, 1000.0, 50.0, 300.0]
+        minItems: 4
+        maxItems: 4
+        items: {type: number, minimum: 0}
+      R: {type: number, description: "Input weight R_n (-), Eq. 39.", default: 0.1, exclusiveMinimum: 0}
+      horizon: {type: integer, description: "Prediction horizon N_p (samples). Paper silent; 50 x 0.02 s = 1 s from the horizon study.", default: 50, minimum: 1, maximum: 500}
+      terminal_weight: {type: number, description: "Factor on a terminal cost x_N^T P x_N with the LQR Riccati matrix (-); 0 = Eq. 38 as printed.", default: 0.0, minimum: 0}
+      input_interpolation: {type: string, enum: [linear, zoh], description: "Input inside a collocation interval: linear (u_m = (u_k+u_k+1)/2, Eq. 46) or zero-order hold (-).", default: linear}
+      solver: {type: string, enum: [sqpmethod, ipopt, fatrop, rti], description: "NLP solver (-); sqpmethod+qrqp is the fastest accurate configuration of benchmarks/nmpc_speed.py.", default: sqpmethod}
+      qpsol: {type: string, enum: [qrqp, qpoases, osqp, hpipm], description: "QP solver of sqpmethod/rti (-).", default: qrqp}
+      expand: {type: boolean, description: "Expand the MX graph to SX before solving (-).", default: true}
+      jit: {type: boolean, description: "Just-in-time compile the NLP functions with the system C compiler (-); off: 26-56 s build, no gain here.", default: false}
+      warm_start: {type: boolean, description: "Start each solve from the shifted previous plan (-).", default: true}
+      warm_start_dual: {type: boolean, description: "Also warm-start the multipliers (-).", default: true}
+      initial_guess: {type: string, enum: [lqr_rollout, zeros], description: "Guess of a cold start (-).", default: lqr_rollout}
+      max_iter: {type: integer, description: "Iteration limit per solve (-).", default: 100, minimum: 1, maximum: 10000}
+      tol: {type: number, description: "Solver tolerance (-).", default: 1.0e-8, exclusiveMinimum: 0, maximum: 1}
+      linear_solver: {type: string, description: "IPOPT linear solver (-).", default: mumps}
+      solver_options: {type: object, description: "Extra options passed to the CasADi solver unchanged (-).", default: {}}
+      fallback: {type: string, enum: [shifted_plan, lqr], description: "Input applied when a solve fails (-).", default: shifted_plan}
+      fallback_lqr:
+        type: object
+        description: "Weights of the saturated-LQR fallback (-)."
+        additionalProperties: false
+        default: {}
+        properties:
+          Q: {type: array, minItems: 4, maxItems: 4, items: {type: number, minimum: 0}, description: "Diagonal of Q (-).", default: [20.0, 200.0, 20.0, 50.0]}
+          R: {type: number, exclusiveMinimum: 0, description: "Input weight (-).", default: 1.0}
   smc:
-    description: "SMC benchmark settings (hybridbalance.controllers.smc.SMCSettings). TODO(lead): list the keys; open until then."
+    description: "Sliding-mode benchmark, Sect. 4.3.2 (hybridbalance.controllers.smc.SMCSettings); tuned by hybridbalance.studies.smc_tuning."
     type: object
-    additionalProperties: true
+    additionalProperties: false
     default: {}
+    properties:
+      surface_poles:
+        type: array
+        description: "Poles of the sliding motion (1/s): three distinct negative numbers."
+        default: [-1.0, -2.0, -3.0]
+        minItems: 3
+        maxItems: 3
+        items: {type: number, exclusiveMaximum: 0, minimum: -100}
+      switching_gain: {type: number, description: "Switching gain k of the reaching law (rad/s^2).", default: 50.0, minimum: 0, maximum: 10000}
+      boundary_layer: {type: number, description: "Boundary-layer width phi of sat(s/phi) (rad/s).", default: 0.5, exclusiveMinimum: 0, maximum: 100}
+      proportional_gain: {type: number, description: "Proportional reaching gain q (1/s).", default: 5.0, minimum: 0, maximum: 1000}
+      gain_guard: {type: number, description: "Fraction of the upright input gain below which c^T g is held at that floor (-).", default: 0.2, exclusiveMinimum: 0, exclusiveMaximum: 1}
   contact:
-    description: "pymunk contact plant settings (hybridbalance.plants.contact.ContactSettings). TODO(lead): list the keys."
+    description: "pymunk contact plant (hybridbalance.plants.contact.ContactSettings)."
     type: object
-    additionalProperties: true
+    additionalProperties: false
     default: {}
+    properties:
+      mu: {type: number, description: "Effective wheel-ground Coulomb friction coefficient (-).", default: 1.0, minimum: 0, maximum: 5}
+      max_substep: {type: number, description: "Largest physics substep (s).", default: 0.001, exclusiveMinimum: 0, maximum: 0.001}
+      iterations: {type: integer, description: "pymunk solver iterations per substep (-).", default: 50, minimum: 1, maximum: 10000}
+      collision_slop: {type: number, description: "Allowed contact penetration (m).", default: 1.0e-6, minimum: 0, maximum: 0.001}
+      slip_threshold: {type: number, description: "Slip speed above which the wheel counts as slipping (m/s).", default: 0.001, exclusiveMinimum: 0, maximum: 1}
   prototype:
-    description: "Prototype logs and digital twin (hybridbalance.prototype). TODO(lead): list the keys."
+    description: "Prototype-log ingestion stage, Sect. 4.3.7 / Fig. 6 (hybridbalance.prototype)."
     type: object
-    additionalProperties: true
+    additionalProperties: false
     default: {}
+    properties:
+      manifest: {type: string, description: "Log manifest (path relative to the repository). Default: the simulated prototype twin; config/examples/mcar_manifest.yaml switches to real external logs.", default: config/prototype_logs.yaml}
+      root: {type: [string, "null"], description: "Folder that the manifest's log paths are relative to; null = the manifest's own root key.", default: null}
+  prototype_twin:
+    description: "Desktop-scale prototype twin writing the default Fig. 6 logs (hybridbalance.prototype.twin.TwinSettings)."
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      parameters: {type: object, description: "Overrides of the twin's Table-1-like parameters (TWIN_PARAMETERS) (SI units).", default: {}, additionalProperties: false, properties: {m_b: {type: number, exclusiveMinimum: 0}, m_h: {type: number, exclusiveMinimum: 0}, m_w: {type: number, exclusiveMinimum: 0}, J_p: {type: number, exclusiveMinimum: 0}, J_w: {type: number, exclusiveMinimum: 0}, r: {type: number, exclusiveMinimum: 0}, L: {type: number, exclusiveMinimum: 0}, g: {type: number, exclusiveMinimum: 0}}}
+      controller_config: {type: object, description: "Controller sections (lqr, nmpc, hybrid, ...) merged over the config for the twin's controller; replaces the built-in small-car LQR weights when set (-).", default: {}}
+      u_max: {type: number, description: "Torque bound per wheel (N m).", default: 0.25, minimum: 0}
+      sample_time: {type: number, description: "Control-loop period (s).", default: 0.005, minimum: 0}
+      jitter_sd: {type: number, description: "SD of the loop period (s).", default: 5.0e-05, minimum: 0}
+      duration: {type: number, description: "Logged time per run (s).", default: 5.0, minimum: 0}
+      initial_tilts_deg: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 89}, minItems: 1, description: "Release angles of the recovery runs (deg).", default: [25.0, 30.0, 35.0]}
+      seed: {type: integer, description: "Base seed; run i uses ``seed + i``..", default: 6, minimum: 0}
+      gyro_noise_density: {type: number, description: "MPU6050 gyro rate noise spectral density (deg/s/sqrt(Hz).", default: 0.005, minimum: 0}
+      accel_noise_density: {type: number, description: "MPU6050 accelerometer noise spectral density (g/sqrt(Hz).", default: 0.0004, minimum: 0}
+      bandwidth_hz: {type: number, description: "Digital low-pass bandwidth (Hz, DLPF_CFG=2).", default: 98.0, minimum: 0}
+      gyro_bias_sd: {type: number, description: "SD of the residual gyro bias after the start-up calibration (deg/s).", default: 0.3, minimum: 0}
+      accel_bias_sd: {type: number, description: "SD of the residual accelerometer zero-g offset per axis (g).", default: 0.01, minimum: 0}
+      gyro_lsb_per_dps: {type: number, description: "Gyro sensitivity at +-2000 deg/s (LSB per deg/s).", default: 16.4, minimum: 0}
+      accel_lsb_per_g: {type: number, description: "Accelerometer sensitivity at +-2 g (LSB per g).", default: 16384.0, minimum: 0}
+      imu_height: {type: number, description: "IMU height above the axle on the board (m).", default: 0.05, minimum: 0}
+      filter_time_constant: {type: number, description: "On-board complementary filter time constant (s).", default: 0.245, minimum: 0}
+      encoder_counts_per_rev: {type: integer, description: "13-line hall encoder x 30 gear ratio x 4 (quadrature).", default: 1560, minimum: 0}
+      pwm_full_scale: {type: integer, description: "PWM counts at full duty (TIM1 ARR = 7199 on the B570 firmware).", default: 7200, minimum: 0}
+      drop_probability: {type: number, description: "Probability per line that the serial buffer starts dropping lines..", default: 0.003, minimum: 0}
+      drop_burst_max: {type: integer, description: "A dropout loses 1..drop_burst_max consecutive lines (uniform).", default: 4, minimum: 0}
+      body_reaction_torque: {type: boolean, description: "Motors are mounted on the body, so it feels the reaction torque (physical car).", default: true}
+      controller: {type: string, description: "Module under ``hybridbalance.controllers`` whose ``build`` makes the controller..", default: hybrid, enum: [lqr, nmpc, hybrid, smc]}
 
   studies:
     description: One section per study of the paper.
@@ -219,7 +301,17 @@ properties:
           initial_angle_deg: {type: number, description: "Initial pitch of the timed scenario (deg).", default: 45.0, exclusiveMinimum: 0, maximum: 89}
           duration: {$ref: "#/$defs/duration"}
       friction:
-        description: "Friction study, Sect. 4.3.6 (hybridbalance.studies.friction). TODO(lead): list the keys."
+        description: "Flat-ground friction study, Sect. 4.3.6, Table 8 / Fig. C1 (hybridbalance.studies.friction), on the contact plant."
         type: object
-        additionalProperties: true
+        additionalProperties: false
         default: {}
+        properties:
+          coefficients:
+            type: array
+            description: "Wheel-ground friction coefficients mu (-); paper: 0.03, 0.10, 0.30."
+            default: [0.03, 0.10, 0.30]
+            minItems: 1
+            items: {type: number, exclusiveMinimum: 0, maximum: 5}
+          controller: {type: string, enum: [lqr, nmpc, hybrid, smc], description: "Controller, parameters unchanged (-).", default: hybrid}
+          initial_angle_deg: {type: number, description: "Initial pitch, released at rest (deg). Paper silent.", default: 10.0, minimum: 0, maximum: 89}
+          duration: {type: number, description: "Simulated time (s); paper: 10 s.", default: 10.0, exclusiveMinimum: 0, maximum: 600}

@@ -5,8 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-import control
 import numpy as np
+from scipy.linalg import solve_continuous_are
 
 from hybridbalance.controllers.base import StepInfo, saturate
 from hybridbalance.model import ModelOptions, Parameters, linearise
@@ -27,10 +27,15 @@ class LQRSettings:
 def lqr_gain(p: Parameters, settings: LQRSettings = LQRSettings(), options: ModelOptions = ModelOptions()) -> np.ndarray:
     """Gain ``K`` (1x4) of Eq. 37 from the continuous algebraic Riccati equation.
 
-    Uses :func:`control.lqr` on the analytic linearisation :func:`hybridbalance.model.linearise`.
+    ``K = R^-1 B^T P`` with ``P`` from :func:`scipy.linalg.solve_continuous_are` on the analytic
+    linearisation :func:`hybridbalance.model.linearise`. This is exactly what
+    :func:`control.lqr` computes (``tests/test_lqr.py`` checks both agree to 1e-8); SciPy is
+    called directly because importing python-control costs 1-2 s in every pipeline job.
     """
     A, B = linearise(p, options)
-    K, _, _ = control.lqr(A, B, np.diag(settings.Q), np.atleast_2d(settings.R))
+    R = np.atleast_2d(settings.R)
+    P = solve_continuous_are(A, B, np.diag(settings.Q), R)
+    K = np.linalg.solve(R, B.T @ P)
     return np.asarray(K, dtype=float).reshape(1, 4)
 
 

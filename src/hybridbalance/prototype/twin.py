@@ -35,7 +35,7 @@ import json
 import math
 from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
-from typing import Any, Callable, Mapping
+from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
@@ -320,6 +320,7 @@ def write_twin_logs(
     out_dir: str | Path,
     config: Mapping[str, Any] | None = None,
     controller_factory: Callable[..., Controller] | None = None,
+    only_tilts_deg: Sequence[float] | None = None,
 ) -> list[Path]:
     """Run the twin for each initial tilt and write ``twin_<deg>deg.log`` (+ ``.truth.csv``, ``.meta.json``).
 
@@ -334,6 +335,10 @@ def write_twin_logs(
     controller_factory : callable, optional
         ``(params, u_max, sample_time, cfg, options) -> Controller``; defaults to
         ``hybridbalance.controllers.<settings.controller>.build``.
+    only_tilts_deg : sequence of float, optional
+        Run only these of ``initial_tilts_deg`` (one pipeline job per tilt); each keeps the
+        seed ``seed + i`` of its position ``i`` in the full list, so a log does not depend on
+        how the runs are split into jobs.
 
     Returns
     -------
@@ -350,7 +355,14 @@ def write_twin_logs(
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths = []
+    wanted = None if only_tilts_deg is None else [float(d) for d in only_tilts_deg]
+    if wanted is not None:
+        missing = [d for d in wanted if d not in [float(x) for x in settings.initial_tilts_deg]]
+        if missing:
+            raise ValueError(f"prototype_twin: tilts {missing} are not in initial_tilts_deg {list(settings.initial_tilts_deg)}")
     for i, deg in enumerate(settings.initial_tilts_deg):
+        if wanted is not None and float(deg) not in wanted:
+            continue
         controller = factory(params, settings.u_max, settings.sample_time, ccfg, options)
         run = run_twin(controller, deg, settings, params, seed=settings.seed + i)
         stem = f"twin_{deg:g}deg"

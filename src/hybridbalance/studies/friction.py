@@ -21,7 +21,7 @@ bounded in practice by motor speed).
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Mapping
 
 import numpy as np
 
@@ -133,3 +133,63 @@ def run_friction_case(
     slip["initial_pitch_deg"] = math.degrees(float(np.asarray(x0, float)[1]))
     slip["friction_cone_angle_deg"] = math.degrees(friction_cone_angle(float(mu), params))
     return record, slip
+
+
+# --- pipeline cases (Table 8, Fig. C1) -------------------------------------------------------------
+
+TABLE8_COLUMNS = ["static_friction_coefficient", "settling_time_s", "steady_state_error_deg", "steady_state_sd_deg",
+                  "max_steady_state_deviation_deg", "drift_rate_deg_s", "outcome", "steady_state_mean_deg",
+                  "initial_angle_deg", "friction_cone_angle_deg", "traction_limit_N", "max_abs_slip_speed_m_s",
+                  "slip_time_fraction", "final_slip_distance_m", "max_motor_speed_rpm"]
+"""The paper's Table 8 columns, then the outcome and the contact diagnostics of our plant."""
+
+
+def friction_case_config(cfg: Mapping[str, Any], mu: float) -> dict[str, Any]:
+    """``cfg`` with the contact plant's friction set to ``mu`` (all else unchanged, Sect. 4.3.6)."""
+    return {**cfg, "contact": {**dict(cfg.get("contact", {}) or {}), "mu": float(mu)}}
+
+
+def run_friction_job(cfg: Mapping[str, Any], mu: float, csv_path, meta_path) -> RunRecord:
+    """One Table 8 run: the study's controller, unchanged, on the contact plant with friction ``mu``."""
+    from hybridbalance.studies.cases import Case, run_and_save
+
+    study = dict(cfg.get("studies", {}).get("friction", {}))
+    case = Case(controller=str(study.get("controller", "hybrid")), theta0_deg=float(study.get("initial_angle_deg", 10.0)),
+                duration=float(study.get("duration", 10.0)), plant="contact", label=f"mu={mu:g}",
+                extra={"mu": float(mu)})
+    return run_and_save(case, friction_case_config(cfg, mu), csv_path, meta_path)
+
+
+def friction_table(run_files, cfg: Mapping[str, Any]):
+    """Table 8 from saved runs: indices, outcome and slip statistics per friction coefficient."""
+    import pandas as pd
+
+    from hybridbalance.config import parameters_from_config
+    from hybridbalance.studies.cases import case_indices, load_run
+    from hybridbalance.studies.threshold import metric_settings
+
+    p = parameters_from_config(cfg)
+    settings = metric_settings(cfg)
+    rows = []
+    for csv_path, meta_path in run_files:
+        rec, case = load_run(csv_path, meta_path)
+        mu = float(case.extra["mu"])
+        row = case_indices(rec, case, settings)
+        st = rec.statistics
+        window = rec.t >= rec.t[-1] - settings.steady_state_fraction * (rec.t[-1] - rec.t[0]) - 1e-12
+        rows.append({
+            "static_friction_coefficient": mu,
+            **{k: row[k] for k in TABLE8_COLUMNS[1:6]},
+            "outcome": row["outcome"],
+            "steady_state_mean_deg": float(np.degrees(np.mean(rec.theta[window]))),
+            "initial_angle_deg": case.theta0_deg,
+            "friction_cone_angle_deg": math.degrees(friction_cone_angle(mu, p)),
+            "traction_limit_N": traction_limit(mu, p),
+            "max_abs_slip_speed_m_s": float(st.get("plant_max_abs_slip_speed", 0.0)),
+            # share of physics substeps (all of equal length) with |slip| above the threshold; the
+            # slip time itself is dropped from saved statistics with the wall-time keys
+            "slip_time_fraction": float(st.get("plant_slip_substeps", 0)) / max(int(st.get("plant_substeps", 1)), 1),
+            "final_slip_distance_m": float(st.get("plant_final_slip_distance", 0.0)),
+            "max_motor_speed_rpm": float(st.get("plant_max_motor_speed", 0.0)) * 60.0 / (2.0 * math.pi),
+        })
+    return pd.DataFrame(rows, columns=TABLE8_COLUMNS).sort_values("static_friction_coefficient").reset_index(drop=True)

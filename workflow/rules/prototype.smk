@@ -1,0 +1,68 @@
+# Sect. 4.3.7, Fig. 6: prototype balance recovery from logs listed in a manifest. By default the logs
+# come from the simulated prototype twin (written here); `--config prototype='{manifest: ...}'` (or an
+# edit of config.yaml) points the same rules at lab logs or the real external mcar logs.
+
+
+rule prototype_twin:
+    input:
+        code=simulation_code("hybrid", "prototype/twin.py")
+        + code("prototype/estimate.py"),
+    output:
+        log="results/prototype/twin/twin_{tilt}deg.log",
+        truth="results/prototype/twin/twin_{tilt}deg.truth.csv",
+        meta="results/prototype/twin/twin_{tilt}deg.meta.json",
+    log:
+        "logs/prototype_twin/twin_{tilt}deg.log",
+    benchmark:
+        "benchmarks/out/prototype_twin/twin_{tilt}deg.tsv"
+    conda:
+        ENV
+    params:
+        cfg=subconfig("lqr", "nmpc", "hybrid", "prototype_twin"),
+    script:
+        "../scripts/prototype_twin.py"
+
+
+rule prototype_ingest:
+    input:
+        manifest=PROTOTYPE["manifest"],
+        logs=prototype_log_files(),
+        code=code("prototype/ingest.py", "prototype/manifest.py", "prototype/estimate.py", "metrics.py"),
+    output:
+        tables=prototype_outputs("csv"),
+        reports=prototype_outputs("report.json"),
+        rejected=prototype_outputs("rejected.csv"),
+    log:
+        "logs/prototype_ingest/prototype_ingest.log",
+    conda:
+        ENV
+    params:
+        root=PROTOTYPE.get("root"),
+        out_dir="results/prototype",
+    script:
+        "../scripts/prototype_ingest.py"
+
+
+rule fig6_prototype:
+    input:
+        tables=prototype_outputs("csv"),
+        reports=prototype_outputs("report.json"),
+        code=code("figures/fig6_prototype.py", "prototype/ingest.py", "figures/style.py", "metrics.py"),
+    output:
+        metrics="results/tables/fig6_prototype_metrics.csv",
+        pdf=report(
+            "paper_figures/fig6_prototype.pdf",
+            caption="../report/fig6_prototype.rst",
+            category="Prototype",
+        ),
+        png=report(
+            "paper_figures/fig6_prototype.png",
+            caption="../report/fig6_prototype.rst",
+            category="Prototype",
+        ),
+    log:
+        "logs/fig6_prototype/fig6_prototype.log",
+    conda:
+        ENV
+    script:
+        "../scripts/fig6_prototype.py"
