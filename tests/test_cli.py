@@ -17,7 +17,7 @@ def test_simulate_lqr_writes_trajectory(tmp_path, capsys, monkeypatch, repo):
     assert summary["outcome"] == "completed" and "settling_time_s" in summary["metrics"]
     df = pd.read_csv(out)
     assert list(df.columns[:7]) == ["t", "y", "theta", "ydot", "thetadot", "u", "mode"]
-    assert len(df) == 201 and abs(df["u"]).max() <= 80.0
+    assert len(df) == 101 and abs(df["u"]).max() <= 80.0  # 2 s at the configured 20 ms period
 
 
 def test_bad_option_values_give_exit_code_2(tmp_path, capsys, monkeypatch, repo):

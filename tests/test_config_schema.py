@@ -13,6 +13,10 @@ import yaml
 from hybridbalance.config import ConfigError, validate_config
 from hybridbalance.controllers.hybrid import HybridSettings
 from hybridbalance.controllers.lqr import LQRSettings
+from hybridbalance.controllers.nmpc import NMPCSettings
+from hybridbalance.controllers.smc import SMCSettings
+from hybridbalance.plants.contact import ContactSettings
+from hybridbalance.prototype.twin import TWIN_PARAMETERS, TwinSettings
 from hybridbalance.metrics import MetricSettings
 from hybridbalance.model import ModelOptions, Parameters
 from hybridbalance.studies.cases import SIMULATION_DEFAULTS
@@ -25,6 +29,14 @@ from hybridbalance.studies.timing import TIMING_DEFAULTS
 
 REPO = Path(__file__).resolve().parents[1]
 SCHEMA = yaml.safe_load((REPO / "workflow/schemas/config.schema.yaml").read_text())
+
+
+def _resolve(ref: str) -> dict:
+    """Follow a local JSON pointer such as '#/$defs/duration' or '#/properties/lqr'."""
+    node = SCHEMA
+    for part in ref.lstrip("#/").split("/"):
+        node = node[part]
+    return node
 CONFIG = yaml.safe_load((REPO / "config/config.yaml").read_text())
 TEST_CONFIG = yaml.safe_load((REPO / "config/test/config.yaml").read_text())
 
@@ -42,11 +54,15 @@ def _defaults(path: str) -> dict:
         if "default" in v:
             out[k] = v["default"]
         elif "$ref" in v:
-            out[k] = SCHEMA["$defs"][v["$ref"].split("/")[-1]]["default"]
+            out[k] = _resolve(v["$ref"])["default"]
     return out
 
 
 def _as_plain(v):
+    if dataclasses.is_dataclass(v):
+        return {k: _as_plain(x) for k, x in dataclasses.asdict(v).items()}
+    if isinstance(v, dict):
+        return {k: _as_plain(x) for k, x in v.items()}
     return list(v) if isinstance(v, tuple) else v
 
 
@@ -98,15 +114,21 @@ def test_schema_rejects_missing_required_section():
 @pytest.mark.parametrize(
     "path, cls",
     [("parameters", Parameters), ("model", ModelOptions), ("metrics", MetricSettings), ("lqr", LQRSettings),
-     ("hybrid", HybridSettings)],
+     ("hybrid", HybridSettings), ("nmpc", NMPCSettings), ("smc", SMCSettings), ("contact", ContactSettings),
+     ("prototype_twin", TwinSettings)],
 )
 def test_schema_defaults_equal_dataclass_defaults(path, cls):
     fields = {f.name: _as_plain(f.default if f.default is not dataclasses.MISSING else f.default_factory())
               for f in dataclasses.fields(cls)}
     defaults = _defaults(path)
+    if cls is TwinSettings:  # two sections write_twin_logs reads beside the dataclass
+        assert defaults.pop("controller_config") == {}
+        assert defaults.pop("parameters") == {}
+        twin = _defaults("prototype_twin.parameters")
+        assert twin == pytest.approx(dataclasses.asdict(TWIN_PARAMETERS))
     assert set(defaults) == set(fields), f"{path}: schema keys {sorted(defaults)} vs {cls.__name__} {sorted(fields)}"
     for k, v in defaults.items():
-        assert fields[k] == pytest.approx(v) if not isinstance(v, (str, bool)) else fields[k] == v, f"{path}.{k}"
+        assert fields[k] == pytest.approx(v) if not isinstance(v, (str, bool, dict)) else fields[k] == v, f"{path}.{k}"
 
 
 @pytest.mark.parametrize(
@@ -132,7 +154,7 @@ def _walk(schema_node, cfg_node, where):
     for k, v in cfg_node.items():
         sub = schema_node["properties"][k]
         if "$ref" in sub and "default" not in sub:
-            sub = {**SCHEMA["$defs"][sub["$ref"].split("/")[-1]], **sub}
+            sub = {**_resolve(sub["$ref"]), **sub}
         if isinstance(v, dict) and "properties" in sub:
             _walk(sub, v, f"{where}.{k}")
         elif "default" in sub:
@@ -147,7 +169,7 @@ def test_every_schema_key_is_described_with_bounds():
     def check(node, where):
         for k, v in node.get("properties", {}).items():
             if "$ref" in v:
-                v = {**SCHEMA["$defs"][v["$ref"].split("/")[-1]], **v}
+                v = {**_resolve(v["$ref"]), **v}
             assert "description" in v, f"{where}.{k}: no description"
             if v.get("type") == "object":
                 assert "additionalProperties" in v, f"{where}.{k}: additionalProperties not set"
@@ -156,6 +178,6 @@ def test_every_schema_key_is_described_with_bounds():
                 assert "default" in v, f"{where}.{k}: no default"
             if v.get("type") in ("number", "integer"):
                 assert {"minimum", "exclusiveMinimum"} & set(v), f"{where}.{k}: no lower bound"
-                assert "maximum" in v, f"{where}.{k}: no upper bound"
+                assert {"maximum", "exclusiveMaximum"} & set(v), f"{where}.{k}: no upper bound"
 
     check(SCHEMA, "config")

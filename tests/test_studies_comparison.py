@@ -91,8 +91,9 @@ def test_timing_table(tmp_path):
             mode = ["nmpc"] * n_nmpc + ["lqr"] * (1001 - n_nmpc)
             case = Case(controller=name, theta0_deg=45.0)
             runs[name].append(save_synthetic(tmp_path, f"{name}{trial}", T, np.zeros_like(T), case, mode=mode,
-                                             stats={"wall_time_s": wall}))
+                                             stats={"controller_time_s": wall, "wall_time_s": wall + 1.0}))
     t = timing_table(runs)
     assert t["trial"].tolist() == [1, 2, "mean"]
     assert t["hybrid_to_nmpc_ratio"].tolist() == pytest.approx([0.25, 1 / 3, 1.5 / 5])
     assert t["nmpc_solves_nmpc"].tolist()[:2] == [1000, 1000] and t["nmpc_solves_hybrid"].tolist()[:2] == [80, 80]
+    assert t["nmpc_wall_s"].tolist()[:2] == pytest.approx([5.0, 7.0])

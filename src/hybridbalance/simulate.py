@@ -154,12 +154,15 @@ def simulate(
     iterations: list[int] = []
     fallbacks = 0
     outcome, reason = "completed", ""
+    controller_time = 0.0  # wall time inside controller.make_step: the online computational burden
     wall0 = time.perf_counter()
     for k in range(n):
         t = k * sample_time
         x = xs[-1]
         try:
+            c0 = time.perf_counter()
             u, info = controller.make_step(t, x)
+            controller_time += time.perf_counter() - c0
         except Exception as exc:  # a controller crash is an outcome, not a crash of the study
             outcome, reason = "failed", f"controller raised {type(exc).__name__}: {exc}"
             statistics_tb = traceback.format_exc(limit=3)
@@ -212,6 +215,7 @@ def simulate(
         "solve_time_max_s": float(st.max()) if st.size else 0.0,
         "iterations_total": int(sum(iterations)),
         "wall_time_s": wall,
+        "controller_time_s": controller_time,
         **{f"controller_{k}": v for k, v in controller.statistics().items()},
         **{f"plant_{k}": v for k, v in plant.statistics().items()},
     }

@@ -1,6 +1,7 @@
 # Helpers of the workflow: config validation, the config subsets each rule depends on (its params),
 # the package source files each rule's code depends on (its code inputs), file names of the cases.
 import copy
+import glob
 import os
 
 from snakemake.utils import validate
@@ -226,7 +227,11 @@ def friction_runs(ext):
     ]
 
 
-PROTOTYPE = {"manifest": "config/prototype_logs.yaml", "root": None, **config.get("prototype", {})}
+PROTOTYPE = {
+    "manifest": "config/prototype_logs.yaml",
+    "root": None,
+    **config.get("prototype", {}),
+}
 
 
 def _prototype_manifest():
@@ -248,9 +253,42 @@ def prototype_log_files():
 
 def prototype_outputs(ext):
     return [
-        f"results/prototype/{entry.label}.{ext}"
-        for entry in _prototype_manifest().logs
+        f"results/prototype/{entry.label}.{ext}" for entry in _prototype_manifest().logs
     ]
+
+
+PAPER_TABLES = sorted(glob.glob("config/paper/*.csv"))
+
+# Tables the reproduction report reads, and the settings its reasons quote.
+REPORT_TABLES = [
+    f"results/tables/{name}.csv"
+    for name in (
+        "fig3_linearisation_error",
+        "table2_threshold_indices",
+        "table3_five_index",
+        "table4_sensitivity",
+        "eq45_mass_threshold_fit",
+        "table5_large_angle",
+        "table6_smc",
+        "table7_recoverability",
+        "pulse_disturbance",
+        "step_disturbance",
+        "table8_friction",
+        "tableB1_timing",
+        "fig6_prototype_metrics",
+    )
+]
+REPORT_SETTINGS = [
+    "simulation.u_max",
+    "simulation.sample_time",
+    "studies.threshold.initial_angle_deg",
+    "studies.sensitivity.controller_knows_parameters",
+    "studies.pulse.onset",
+    "studies.pulse.pulse_duration",
+    "studies.step.initial_angle_deg",
+    "studies.friction.initial_angle_deg",
+    "hybrid.theta_sw",
+]
 
 
 def figure(slug):
@@ -283,5 +321,8 @@ def all_artifacts():
         "results/tables/table4_sensitivity_candidates.csv",
         "results/audit/paper_consistency.csv",
         "results/tables/fig6_prototype_metrics.csv",
+        "results/audit/errata.csv",
+        "results/report/claims.csv",
+        "paper_figures/reproduction.md",
     ]
     return tables + rendered + figures + extra

@@ -27,7 +27,12 @@ rule prototype_ingest:
     input:
         manifest=PROTOTYPE["manifest"],
         logs=prototype_log_files(),
-        code=code("prototype/ingest.py", "prototype/manifest.py", "prototype/estimate.py", "metrics.py"),
+        code=code(
+            "prototype/ingest.py",
+            "prototype/manifest.py",
+            "prototype/estimate.py",
+            "metrics.py",
+        ),
     output:
         tables=prototype_outputs("csv"),
         reports=prototype_outputs("report.json"),
@@ -47,7 +52,12 @@ rule fig6_prototype:
     input:
         tables=prototype_outputs("csv"),
         reports=prototype_outputs("report.json"),
-        code=code("figures/fig6_prototype.py", "prototype/ingest.py", "figures/style.py", "metrics.py"),
+        code=code(
+            "figures/fig6_prototype.py",
+            "prototype/ingest.py",
+            "figures/style.py",
+            "metrics.py",
+        ),
     output:
         metrics="results/tables/fig6_prototype_metrics.csv",
         pdf=report(

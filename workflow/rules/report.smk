@@ -21,18 +21,7 @@ rule render_table:
 
 rule paper_consistency:
     input:
-        paper=expand(
-            "config/paper/{name}.csv",
-            name=[
-                "table1_parameters",
-                "table2_threshold_indices",
-                "table3_five_index",
-                "table4_sensitivity",
-                "table6_smc",
-                "tableB1_timing",
-                "text_results",
-            ],
-        ),
+        paper=PAPER_TABLES,
         code=code("audit.py", "metrics.py"),
     output:
         audit="results/audit/paper_consistency.csv",
@@ -44,3 +33,43 @@ rule paper_consistency:
         paper_dir=lambda w, input: os.path.dirname(input.paper[0]),
     script:
         "../scripts/paper_consistency.py"
+
+
+rule errata:
+    input:
+        code=code("errata.py"),
+    output:
+        errata="results/audit/errata.csv",
+    log:
+        "logs/errata/errata.log",
+    conda:
+        ENV
+    script:
+        "../scripts/errata.py"
+
+
+# Claim-by-claim reproduction report (hybridbalance.reproduction): reads only saved tables.
+rule reproduction_report:
+    input:
+        tables=REPORT_TABLES,
+        audit="results/audit/paper_consistency.csv",
+        errata="results/audit/errata.csv",
+        paper=PAPER_TABLES,
+        code=code("reproduction.py", "errata.py"),
+    output:
+        claims="results/report/claims.csv",
+        report=report(
+            "paper_figures/reproduction.md",
+            caption="../report/reproduction.rst",
+            category="Reproduction report",
+        ),
+    log:
+        "logs/reproduction_report/reproduction_report.log",
+    conda:
+        ENV
+    params:
+        cfg=subconfig(*REPORT_SETTINGS),
+        results_dir=lambda w, input: os.path.dirname(os.path.dirname(input.audit)),
+        paper_dir=lambda w, input: os.path.dirname(input.paper[0]),
+    script:
+        "../scripts/reproduction_report.py"

@@ -60,7 +60,7 @@ properties:
     additionalProperties: false
     required: [sample_time, u_max]
     properties:
-      sample_time: {type: number, description: "Control period, zero-order hold (s).", default: 0.01, exclusiveMinimum: 0, maximum: 0.1}
+      sample_time: {type: number, description: "Control period, zero-order hold (s).", default: 0.02, exclusiveMinimum: 0, maximum: 0.1}
       u_max: {type: number, description: "Single-wheel torque bound |u| <= u_max (N m).", default: 80.0, exclusiveMinimum: 0, maximum: 1000}
       duration: {$ref: "#/$defs/duration", description: "Default simulated time of a run, e.g. for the CLI (s)."}
       max_substep: {type: number, description: "Largest RK4 substep of the ODE plant (s).", default: 0.001, exclusiveMinimum: 0, maximum: 0.01}
@@ -120,9 +120,9 @@ properties:
         minItems: 4
         maxItems: 4
         items: {type: number, minimum: 0}
-      R: {type: number, description: "Input weight R_n (-), Eq. 39.", default: 0.1, exclusiveMinimum: 0}
+      R: {type: number, description: "Input weight R_n (-), Eq. 39.", default: 0.1, exclusiveMinimum: 0, maximum: 1.0e+6}
       horizon: {type: integer, description: "Prediction horizon N_p (samples). Paper silent; 50 x 0.02 s = 1 s from the horizon study.", default: 50, minimum: 1, maximum: 500}
-      terminal_weight: {type: number, description: "Factor on a terminal cost x_N^T P x_N with the LQR Riccati matrix (-); 0 = Eq. 38 as printed.", default: 0.0, minimum: 0}
+      terminal_weight: {type: number, description: "Factor on a terminal cost x_N^T P x_N with the LQR Riccati matrix (-); 0 = Eq. 38 as printed.", default: 0.0, minimum: 0, maximum: 1.0e+6}
       input_interpolation: {type: string, enum: [linear, zoh], description: "Input inside a collocation interval: linear (u_m = (u_k+u_k+1)/2, Eq. 46) or zero-order hold (-).", default: linear}
       solver: {type: string, enum: [sqpmethod, ipopt, fatrop, rti], description: "NLP solver (-); sqpmethod+qrqp is the fastest accurate configuration of benchmarks/nmpc_speed.py.", default: sqpmethod}
       qpsol: {type: string, enum: [qrqp, qpoases, osqp, hpipm], description: "QP solver of sqpmethod/rti (-).", default: qrqp}
@@ -134,16 +134,16 @@ properties:
       max_iter: {type: integer, description: "Iteration limit per solve (-).", default: 100, minimum: 1, maximum: 10000}
       tol: {type: number, description: "Solver tolerance (-).", default: 1.0e-8, exclusiveMinimum: 0, maximum: 1}
       linear_solver: {type: string, description: "IPOPT linear solver (-).", default: mumps}
-      solver_options: {type: object, description: "Extra options passed to the CasADi solver unchanged (-).", default: {}}
+      solver_options: {type: object, additionalProperties: true, description: "Extra options passed to the CasADi solver unchanged (-): free-form, CasADi checks the names.", default: {}}
       fallback: {type: string, enum: [shifted_plan, lqr], description: "Input applied when a solve fails (-).", default: shifted_plan}
       fallback_lqr:
         type: object
         description: "Weights of the saturated-LQR fallback (-)."
         additionalProperties: false
-        default: {}
+        default: {Q: [20.0, 200.0, 20.0, 50.0], R: 1.0}
         properties:
           Q: {type: array, minItems: 4, maxItems: 4, items: {type: number, minimum: 0}, description: "Diagonal of Q (-).", default: [20.0, 200.0, 20.0, 50.0]}
-          R: {type: number, exclusiveMinimum: 0, description: "Input weight (-).", default: 1.0}
+          R: {type: number, exclusiveMinimum: 0, maximum: 1.0e+6, description: "Input weight (-).", default: 1.0}
   smc:
     description: "Sliding-mode benchmark, Sect. 4.3.2 (hybridbalance.controllers.smc.SMCSettings); tuned by hybridbalance.studies.smc_tuning."
     type: object
@@ -186,27 +186,49 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      parameters: {type: object, description: "Overrides of the twin's Table-1-like parameters (TWIN_PARAMETERS) (SI units).", default: {}, additionalProperties: false, properties: {m_b: {type: number, exclusiveMinimum: 0}, m_h: {type: number, exclusiveMinimum: 0}, m_w: {type: number, exclusiveMinimum: 0}, J_p: {type: number, exclusiveMinimum: 0}, J_w: {type: number, exclusiveMinimum: 0}, r: {type: number, exclusiveMinimum: 0}, L: {type: number, exclusiveMinimum: 0}, g: {type: number, exclusiveMinimum: 0}}}
-      controller_config: {type: object, description: "Controller sections (lqr, nmpc, hybrid, ...) merged over the config for the twin's controller; replaces the built-in small-car LQR weights when set (-).", default: {}}
-      u_max: {type: number, description: "Torque bound per wheel (N m).", default: 0.25, minimum: 0}
-      sample_time: {type: number, description: "Control-loop period (s).", default: 0.005, minimum: 0}
-      jitter_sd: {type: number, description: "SD of the loop period (s).", default: 5.0e-05, minimum: 0}
-      duration: {type: number, description: "Logged time per run (s).", default: 5.0, minimum: 0}
+      parameters:
+        type: object
+        description: "Overrides of the twin's parameters (hybridbalance.prototype.twin.TWIN_PARAMETERS, a B570-class car); empty = those estimates."
+        default: {}
+        additionalProperties: false
+        properties:
+          m_b: {type: number, description: "Car body mass without wheels (kg).", default: 0.55, exclusiveMinimum: 0, maximum: 100}
+          m_h: {type: number, description: "Payload (battery) mass in the occupant's place (kg).", default: 0.15, exclusiveMinimum: 0, maximum: 100}
+          m_w: {type: number, description: "Mass of one wheel (kg).", default: 0.04, exclusiveMinimum: 0, maximum: 10}
+          J_p: {type: number, description: "Body pitch inertia about its centroid (kg m^2).", default: 0.0016, exclusiveMinimum: 0, maximum: 10}
+          J_w: {type: number, description: "Inertia of one wheel (kg m^2).", default: 2.3e-5, exclusiveMinimum: 0, maximum: 1}
+          r: {type: number, description: "Wheel radius (m).", default: 0.034, exclusiveMinimum: 0, maximum: 1}
+          L: {type: number, description: "Axle to centre of mass (m).", default: 0.07, exclusiveMinimum: 0, maximum: 2}
+          g: {type: number, description: "Gravitational acceleration (m s^-2).", default: 9.81, exclusiveMinimum: 0, maximum: 30}
+      controller_config:
+        type: object
+        description: "Controller sections merged over the config for the twin's controller (same keys as the top-level sections); replaces the built-in small-car LQR weights when set (-)."
+        default: {}
+        additionalProperties: false
+        properties:
+          lqr: {$ref: "#/properties/lqr", description: "LQR weights of the twin (-)."}
+          nmpc: {$ref: "#/properties/nmpc", description: "NMPC settings of the twin (-)."}
+          hybrid: {$ref: "#/properties/hybrid", description: "Hybrid settings of the twin (-)."}
+          smc: {$ref: "#/properties/smc", description: "SMC settings of the twin (-)."}
+      u_max: {type: number, description: "Torque bound per wheel (N m).", default: 0.25, minimum: 0, maximum: 100}
+      sample_time: {type: number, description: "Control-loop period (s).", default: 0.005, minimum: 0, maximum: 1}
+      jitter_sd: {type: number, description: "SD of the loop period (s).", default: 5.0e-05, minimum: 0, maximum: 0.1}
+      duration: {type: number, description: "Logged time per run (s).", default: 5.0, minimum: 0, maximum: 600}
       initial_tilts_deg: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 89}, minItems: 1, description: "Release angles of the recovery runs (deg).", default: [25.0, 30.0, 35.0]}
-      seed: {type: integer, description: "Base seed; run i uses ``seed + i``..", default: 6, minimum: 0}
-      gyro_noise_density: {type: number, description: "MPU6050 gyro rate noise spectral density (deg/s/sqrt(Hz).", default: 0.005, minimum: 0}
-      accel_noise_density: {type: number, description: "MPU6050 accelerometer noise spectral density (g/sqrt(Hz).", default: 0.0004, minimum: 0}
-      bandwidth_hz: {type: number, description: "Digital low-pass bandwidth (Hz, DLPF_CFG=2).", default: 98.0, minimum: 0}
-      gyro_bias_sd: {type: number, description: "SD of the residual gyro bias after the start-up calibration (deg/s).", default: 0.3, minimum: 0}
-      accel_bias_sd: {type: number, description: "SD of the residual accelerometer zero-g offset per axis (g).", default: 0.01, minimum: 0}
-      gyro_lsb_per_dps: {type: number, description: "Gyro sensitivity at +-2000 deg/s (LSB per deg/s).", default: 16.4, minimum: 0}
-      accel_lsb_per_g: {type: number, description: "Accelerometer sensitivity at +-2 g (LSB per g).", default: 16384.0, minimum: 0}
-      imu_height: {type: number, description: "IMU height above the axle on the board (m).", default: 0.05, minimum: 0}
-      filter_time_constant: {type: number, description: "On-board complementary filter time constant (s).", default: 0.245, minimum: 0}
-      encoder_counts_per_rev: {type: integer, description: "13-line hall encoder x 30 gear ratio x 4 (quadrature).", default: 1560, minimum: 0}
-      pwm_full_scale: {type: integer, description: "PWM counts at full duty (TIM1 ARR = 7199 on the B570 firmware).", default: 7200, minimum: 0}
-      drop_probability: {type: number, description: "Probability per line that the serial buffer starts dropping lines..", default: 0.003, minimum: 0}
-      drop_burst_max: {type: integer, description: "A dropout loses 1..drop_burst_max consecutive lines (uniform).", default: 4, minimum: 0}
+      seed: {type: integer, description: "Base seed; run i uses ``seed + i``..", default: 6, minimum: 0, maximum: 2147483648}
+      gyro_noise_density: {type: number, description: "MPU6050 gyro rate noise spectral density (deg/s/sqrt(Hz).", default: 0.005, minimum: 0, maximum: 10}
+      accel_noise_density: {type: number, description: "MPU6050 accelerometer noise spectral density (g/sqrt(Hz).", default: 0.0004, minimum: 0, maximum: 1}
+      bandwidth_hz: {type: number, description: "Digital low-pass bandwidth (Hz, DLPF_CFG=2).", default: 98.0, minimum: 0, maximum: 10000}
+      gyro_bias_sd: {type: number, description: "SD of the residual gyro bias after the start-up calibration (deg/s).", default: 0.3, minimum: 0, maximum: 100}
+      accel_bias_sd: {type: number, description: "SD of the residual accelerometer zero-g offset per axis (g).", default: 0.01, minimum: 0, maximum: 1}
+      gyro_lsb_per_dps: {type: number, description: "Gyro sensitivity at +-2000 deg/s (LSB per deg/s).", default: 16.4, minimum: 0, maximum: 1000000.0}
+      accel_lsb_per_g: {type: number, description: "Accelerometer sensitivity at +-2 g (LSB per g).", default: 16384.0, minimum: 0, maximum: 10000000.0}
+      imu_height: {type: number, description: "IMU height above the axle on the board (m).", default: 0.05, minimum: 0, maximum: 10}
+      filter_time_constant: {type: number, description: "On-board complementary filter time constant (s).", default: 0.245, minimum: 0, maximum: 100}
+      encoder_counts_per_rev: {type: integer, description: "13-line hall encoder x 30 gear ratio x 4 (quadrature).", default: 1560, minimum: 0, maximum: 10000000.0}
+      pwm_full_scale: {type: integer, description: "PWM counts at full duty (TIM1 ARR = 7199 on the B570 firmware).", default: 7200, minimum: 0, maximum: 10000000.0}
+      drop_probability: {type: number, description: "Probability per line that the serial buffer starts dropping lines..", default: 0.003, minimum: 0, maximum: 1}
+      drop_burst_max: {type: integer, description: "A dropout loses 1..drop_burst_max consecutive lines (uniform).", default: 4, minimum: 0, maximum: 1000}
       body_reaction_torque: {type: boolean, description: "Motors are mounted on the body, so it feels the reaction torque (physical car).", default: true}
       controller: {type: string, description: "Module under ``hybridbalance.controllers`` whose ``build`` makes the controller..", default: hybrid, enum: [lqr, nmpc, hybrid, smc]}
 

@@ -31,7 +31,7 @@ FAILED = "failed"
 """Table entry of an index that a failed (overturned) run does not have."""
 
 SIMULATION_DEFAULTS: dict[str, float] = {
-    "sample_time": 0.01,
+    "sample_time": 0.02,
     "u_max": 80.0,
     "duration": 10.0,
     "max_substep": 1e-3,

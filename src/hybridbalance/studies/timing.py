@@ -1,8 +1,12 @@
 """Computation time of NMPC alone and of the hybrid, Sect. 4.3.4 (Table B1).
 
 The same scenario is run ``trials`` times with each controller; the measured quantity is
-the wall time of the closed loop (controller and plant, excluding the one-off problem
-construction), as the paper's "computation time" of a run. The number of NMPC solves per
+the controller's computation time of a run: the wall time spent inside
+``controller.make_step`` summed over the run (NMPC solves, and the LQR law while the
+hybrid is in LQR mode), i.e. the paper's "online computational burden". The one-off
+problem construction is excluded, and so is the plant integration, which is the same for
+both controllers and would only dilute the ratio; the closed-loop wall time is reported
+beside it. The number of NMPC solves per
 run (samples in which the NMPC produced the input) shows where the saving comes from.
 
 These are the only outputs of the pipeline that differ between two identical runs.
@@ -40,7 +44,8 @@ def run_timing_trial(cfg: Mapping[str, Any], controller: str, trial: int, csv_pa
 
 
 def timing_table(runs: Mapping[str, Sequence[tuple[str | Path, str | Path]]]) -> pd.DataFrame:
-    """Table B1: per trial the wall time of each controller (s), hybrid/NMPC ratio, NMPC solves.
+    """Table B1: per trial the computation time of each controller (s), hybrid/NMPC ratio, NMPC
+    solves, and the closed-loop wall time (s).
 
     ``runs`` maps 'nmpc' and 'hybrid' to their trials' saved files, in trial order. The last
     row (``trial = 'mean'``) holds the means; its ratio is mean(hybrid) / mean(nmpc).
@@ -48,15 +53,17 @@ def timing_table(runs: Mapping[str, Sequence[tuple[str | Path, str | Path]]]) ->
     cols: dict[str, list[Any]] = {}
     outcomes: list[set[str]] = []
     for name in ("nmpc", "hybrid"):
-        times, solves = [], []
+        times, walls, solves = [], [], []
         for i, (csv_path, meta_path) in enumerate(runs[name]):
             rec, _ = load_run(csv_path, meta_path)
-            times.append(float(rec.statistics["wall_time_s"]))
+            times.append(float(rec.statistics["controller_time_s"]))
+            walls.append(float(rec.statistics["wall_time_s"]))
             solves.append(int(sum(1 for m in rec.mode[: len(rec.t) - 1] if m == "nmpc")))
             if len(outcomes) <= i:
                 outcomes.append(set())
             outcomes[i].add(rec.outcome)
         cols[f"{name}_s"] = times
+        cols[f"{name}_wall_s"] = walls
         cols[f"{name}_nmpc_solves"] = solves
     n = len(cols["nmpc_s"])
     if len(cols["hybrid_s"]) != n:
@@ -64,10 +71,12 @@ def timing_table(runs: Mapping[str, Sequence[tuple[str | Path, str | Path]]]) ->
     df = pd.DataFrame({"trial": list(range(1, n + 1)), "nmpc_s": cols["nmpc_s"], "hybrid_s": cols["hybrid_s"],
                        "hybrid_to_nmpc_ratio": [h / m for h, m in zip(cols["hybrid_s"], cols["nmpc_s"])],
                        "nmpc_solves_nmpc": cols["nmpc_nmpc_solves"], "nmpc_solves_hybrid": cols["hybrid_nmpc_solves"],
+                       "nmpc_wall_s": cols["nmpc_wall_s"], "hybrid_wall_s": cols["hybrid_wall_s"],
                        "outcome": ["failed" if "failed" in o else "completed" for o in outcomes]})
     mean = {"trial": "mean", "nmpc_s": df["nmpc_s"].mean(), "hybrid_s": df["hybrid_s"].mean(),
             "hybrid_to_nmpc_ratio": df["hybrid_s"].mean() / df["nmpc_s"].mean(),
             "nmpc_solves_nmpc": df["nmpc_solves_nmpc"].mean(), "nmpc_solves_hybrid": df["nmpc_solves_hybrid"].mean(),
+            "nmpc_wall_s": df["nmpc_wall_s"].mean(), "hybrid_wall_s": df["hybrid_wall_s"].mean(),
             "outcome": "failed" if (df["outcome"] == "failed").any() else "completed"}
     return pd.concat([df.astype({"trial": object}), pd.DataFrame([mean])], ignore_index=True)
 
