@@ -84,5 +84,5 @@ def plot_montecarlo_robustness(samples_csv: str | Path, success_csv: str | Path,
     ax2.set_xticks(range(len(labels)), labels)
     ax2.set_xlim(-0.6, len(labels) - 0.4)
     ax2.set_ylabel("settling time (s)")
-    ax2.set_title("(b) settling time of recovered samples (box: quartiles, whiskers: 5-95 %)", fontsize=8)
+    ax2.set_title("(b) settling time, recovered samples (whiskers 5-95 %)", fontsize=8)
     save_figure(fig, pdf, png)
