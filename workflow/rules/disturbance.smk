@@ -14,7 +14,16 @@ rule disturbance_run:
     conda:
         ENV
     params:
-        cfg=lambda w: run_config("hybrid", f"studies.{w.kind}"),
+        # The force is the wildcard; the list of magnitudes and the pulse table's recovery band
+        # are not read by a run (so adding a magnitude runs only that case).
+        cfg=lambda w: run_config(
+            "hybrid",
+            f"studies.{w.kind}",
+            drop=[
+                f"studies.{w.kind}.magnitudes_N",
+                "studies.pulse.recovery_band_fraction",
+            ],
+        ),
     script:
         "../scripts/disturbance_run.py"
 

@@ -1,0 +1,245 @@
+"""Per-rule reruns (issue 7): after a cold run of the test config, one change at a time (a config
+value, or an edit of a package module) makes ``snakemake -n`` schedule exactly the jobs that read
+it and their downstream jobs, no more (no needless rerun) and no fewer (no stale result).
+
+The expected sets are worked out by hand from the rule definitions (workflow/rules/*.smk: each
+rule's ``params`` config subset and its ``code=`` inputs), not read back from Snakemake. Default
+rerun triggers (mtime, params, input, software-env, code). Note that Snakemake 9 does not rerun a
+job whose input is newer but has the checksum recorded at the last run, so a mere ``touch`` of a
+module reruns nothing (checked below); a code change is an edit of the file's content.
+
+Test config (config/test/config.yaml): threshold candidates 0.05/0.10/0.15 and sensitivity
+candidates 0.09/0.10 at factors 0.9/1.0/1.1 on m_p and on L (12 distinct threshold runs);
+large-angle runs {lqr, nmpc, hybrid} x {35, 45} deg and SMC-benchmark runs {smc, hybrid} x
+{15, 45} deg (9 distinct initial-angle runs; hybrid at 15, 35, 45); pulses 50/80 N, steps
+10/30 N; timing 2 trials each of nmpc and hybrid; friction mu = 0.1; one twin tilt (25 deg).
+
+``all`` (local target rule) is scheduled whenever any other job is, since its inputs change; each
+check asserts that and then leaves it out of the comparison.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+import yaml
+
+from pipeline_helpers import TEST_CONFIG, dry_run, shared_cold_run
+
+pytestmark = [pytest.mark.pipeline, pytest.mark.slow]
+
+# Rendered tables (render_table wildcard) of each results table.
+ALL_RENDERED = {
+    "table1_parameters", "table2_threshold_indices", "table3_five_index", "table4_sensitivity",
+    "table5_large_angle", "table6_smc", "table7_recoverability", "tableB1_timing",
+    "eq45_mass_threshold_fit", "pulse_disturbance", "step_disturbance", "table8_friction",
+}
+
+
+@pytest.fixture(scope="module")
+def work(tmp_path_factory) -> Path:
+    path, _ = shared_cold_run(tmp_path_factory)
+    return path
+
+
+def _labels(jobs) -> dict[str, set[str]]:
+    """rule -> set of job labels (wildcard values joined by '_'; '' for a rule without wildcards)."""
+    out: dict[str, set[str]] = {}
+    for rule, wc in jobs:
+        out.setdefault(rule, set()).add("_".join(wc.values()))
+    return out
+
+
+def _check(work: Path, expected: dict, configfile: str = TEST_CONFIG) -> None:
+    """``expected``: rule -> set of job labels, or an int (job count) where listing them is long."""
+    counts, jobs = dry_run(work, configfile)
+    if not expected:
+        assert counts == {}, counts
+        return
+    assert counts.pop("all", None) == 1, "the target rule 'all' must be scheduled when anything reruns"
+    labels = _labels([j for j in jobs if j[0] != "all"])
+    assert set(labels) == set(expected), (
+        f"rules scheduled but not expected: {sorted(set(labels) - set(expected))}; "
+        f"expected but not scheduled: {sorted(set(expected) - set(labels))}")
+    for rule, want in expected.items():
+        if isinstance(want, int):
+            assert counts[rule] == want, (rule, counts[rule], want)
+        else:
+            assert labels[rule] == want, (rule, sorted(labels[rule]), sorted(want))
+
+
+def _edited_config(work: Path, name: str, edit) -> str:
+    """A copy of the test config with ``edit(cfg)`` applied; returns its path relative to ``work``."""
+    cfg = yaml.safe_load((work / TEST_CONFIG).read_text())
+    edit(cfg)
+    rel = f"config/test/rerun_{name}.yaml"
+    (work / rel).write_text(yaml.safe_dump(cfg, sort_keys=False))
+    return rel
+
+
+# Downstream of every hybrid disturbance run (pulse and step): the two tables, Figs. A1/D1.
+DISTURBANCE_DOWNSTREAM = {
+    "pulse_disturbance_table": {""}, "step_disturbance_table": {""},
+    "figA1_pulse_disturbance": {""}, "figD1_step_disturbance": {""},
+}
+# Downstream of every threshold run (sweep and sensitivity): Tables 2-4, Eq. 45 fit and figure.
+THRESHOLD_DOWNSTREAM = {"threshold_tables": {""}, "sensitivity_tables": {""}, "eq45_mass_threshold_fit_figure": {""}}
+# Downstream of the hybrid's initial-angle runs (in both studies): Tables 5-7 and Fig. 5.
+ANGLE_DOWNSTREAM = {"table5_large_angle": {""}, "smc_tables": {""}, "fig5_large_angle": {""}}
+FRICTION_DOWNSTREAM = {"table8_friction": {""}, "figC1_friction": {""}}
+TIMING_DOWNSTREAM = {"timing_table": {""}}
+TWIN_DOWNSTREAM = {"prototype_ingest": {""}, "fig6_prototype": {""}}
+REPORT = {"reproduction_report": {""}}
+
+# Jobs that read the nmpc section: every hybrid or NMPC closed loop (threshold, initial angle,
+# disturbance, timing, friction) and the prototype twin (its hybrid takes the nmpc section).
+NMPC_DEPENDENT = {
+    "threshold_run": 12,
+    "initial_angle_run": {"nmpc_35", "nmpc_45", "hybrid_15", "hybrid_35", "hybrid_45"},
+    "disturbance_run": {"pulse_50", "pulse_80", "step_10", "step_30"},
+    "timing_trial": {"nmpc_1", "nmpc_2", "hybrid_1", "hybrid_2"},
+    "friction_run": {"0.100"},
+    "prototype_twin": {"25"},
+    **THRESHOLD_DOWNSTREAM, **ANGLE_DOWNSTREAM, **DISTURBANCE_DOWNSTREAM, **FRICTION_DOWNSTREAM,
+    **TIMING_DOWNSTREAM, **TWIN_DOWNSTREAM,
+    "render_table": ALL_RENDERED - {"table1_parameters"},
+    **REPORT,
+}
+
+
+def test_cold_run_then_nothing_to_do(work):
+    _check(work, {})
+
+
+def test_same_values_rewritten_rerun_nothing(work):
+    # Control for the edited-config cases: the YAML round trip alone changes no param.
+    _check(work, {}, _edited_config(work, "unchanged", lambda cfg: None))
+
+
+def test_friction_coefficient_added(work):
+    # friction_run drops studies.friction.coefficients (each job reads its mu from the wildcard):
+    # only the new coefficient's run, then Table 8, Fig. C1, rendered Table 8, the report.
+    def edit(cfg):
+        cfg["studies"]["friction"]["coefficients"] = [0.1, 0.3]
+    _check(work, {"friction_run": {"0.300"}, **FRICTION_DOWNSTREAM, "render_table": {"table8_friction"}, **REPORT},
+           _edited_config(work, "friction", edit))
+
+
+def test_pulse_magnitude_added(work):
+    # disturbance_run reads studies.<kind> except the magnitude list (the force is the wildcard):
+    # only the new pulse run, the pulse table, Fig. A1, the rendered pulse table, the report.
+    def edit(cfg):
+        cfg["studies"]["pulse"]["magnitudes_N"] = [50.0, 65.0, 80.0]
+    _check(work, {"disturbance_run": {"pulse_65"}, "pulse_disturbance_table": {""}, "figA1_pulse_disturbance": {""},
+                  "render_table": {"pulse_disturbance"}, **REPORT},
+           _edited_config(work, "pulse", edit))
+
+
+def test_theta_sw(work):
+    # hybrid.theta_sw: every hybrid run except the threshold runs (their wildcard sets it),
+    # the twin (its hybrid), Fig. 2 (draws the threshold) and the report (quotes it).
+    def edit(cfg):
+        cfg["hybrid"]["theta_sw"] = 0.08
+    _check(work, {
+        "initial_angle_run": {"hybrid_15", "hybrid_35", "hybrid_45"},
+        "disturbance_run": {"pulse_50", "pulse_80", "step_10", "step_30"},
+        "timing_trial": {"hybrid_1", "hybrid_2"},
+        "friction_run": {"0.100"},
+        "prototype_twin": {"25"},
+        "fig2_framework": {""},
+        **ANGLE_DOWNSTREAM, **DISTURBANCE_DOWNSTREAM, **FRICTION_DOWNSTREAM, **TIMING_DOWNSTREAM,
+        **TWIN_DOWNSTREAM,
+        "render_table": {"table5_large_angle", "table6_smc", "table7_recoverability", "pulse_disturbance",
+                         "step_disturbance", "table8_friction", "tableB1_timing"},
+        **REPORT,
+    }, _edited_config(work, "theta_sw", edit))
+
+
+def test_u_max(work):
+    # simulation.u_max: every closed loop on the wheelchair (the twin has its own bound), the
+    # linearisation table (LQR input saturation) and Fig. 3 after it, Fig. 2 (labels the bound),
+    # everything downstream; not Table 1, Figs. 1/4, the twin, the audit, the errata.
+    def edit(cfg):
+        cfg["simulation"]["u_max"] = 70.0
+    _check(work, {
+        "threshold_run": 12, "initial_angle_run": 9, "disturbance_run": 4, "timing_trial": 4, "friction_run": 1,
+        "linearisation_error": {""}, "fig3_linearisation_error": {""}, "fig2_framework": {""},
+        **THRESHOLD_DOWNSTREAM, **ANGLE_DOWNSTREAM, **DISTURBANCE_DOWNSTREAM, **FRICTION_DOWNSTREAM,
+        **TIMING_DOWNSTREAM,
+        "render_table": ALL_RENDERED - {"table1_parameters"},
+        **REPORT,
+    }, _edited_config(work, "u_max", edit))
+
+
+def test_nmpc_weight(work):
+    # nmpc.R (test config: nmpc {} -> the main config's R = 0.1): NMPC and hybrid runs, the twin.
+    def edit(cfg):
+        cfg["nmpc"] = {"R": 0.2}
+    _check(work, NMPC_DEPENDENT, _edited_config(work, "nmpc_R", edit))
+
+
+def test_step_onset_touches_only_the_step_study(work):
+    def edit(cfg):
+        cfg["studies"]["step"]["onset"] = 1.5
+    _check(work, {"disturbance_run": {"step_10", "step_30"}, "step_disturbance_table": {""},
+                  "figD1_step_disturbance": {""}, "render_table": {"step_disturbance"}, **REPORT},
+           _edited_config(work, "step_onset", edit))
+
+
+class _edited_module:
+    """Append a comment line to a package module for the duration of a ``with`` block, then put
+    back its content and mtime (so the shared run is left as found)."""
+
+    def __init__(self, work: Path, module: str):
+        self.path = work / "src/hybridbalance" / module
+
+    def __enter__(self):
+        self.text = self.path.read_text()
+        self.stat = self.path.stat()
+        self.path.write_text(self.text + "# edited by tests/test_reruns.py\n")
+        return self
+
+    def __exit__(self, *exc):
+        self.path.write_text(self.text)
+        os.utime(self.path, ns=(self.stat.st_atime_ns, self.stat.st_mtime_ns))
+
+
+def test_touch_without_edit_reruns_nothing(work):
+    path = work / "src/hybridbalance/controllers/smc.py"
+    st = path.stat()
+    try:
+        os.utime(path)  # newer mtime, same content: Snakemake 9 compares the recorded checksum
+        _check(work, {})
+    finally:
+        os.utime(path, ns=(st.st_atime_ns, st.st_mtime_ns))
+
+
+def test_edit_of_smc_module_reruns_the_smc_runs(work):
+    # controllers/smc.py is a code input of the SMC closed loops only (Tables 6-7 after them).
+    with _edited_module(work, "controllers/smc.py"):
+        _check(work, {"initial_angle_run": {"smc_15", "smc_45"}, "smc_tables": {""},
+                      "render_table": {"table6_smc", "table7_recoverability"}, **REPORT})
+    _check(work, {})
+
+
+def test_edit_of_contact_plant_reruns_the_friction_runs(work):
+    with _edited_module(work, "plants/contact.py"):
+        _check(work, {"friction_run": {"0.100"}, **FRICTION_DOWNSTREAM, "render_table": {"table8_friction"}, **REPORT})
+    _check(work, {})
+
+
+def test_edit_of_nmpc_module_reruns_what_an_nmpc_weight_reruns(work):
+    # Every job whose controller builds an NMPC (NMPC, hybrid, the twin's hybrid).
+    with _edited_module(work, "controllers/nmpc.py"):
+        _check(work, NMPC_DEPENDENT)
+    _check(work, {})
+
+
+def test_pulse_recovery_band_reruns_only_the_pulse_table(work):
+    # studies.pulse.recovery_band_fraction is read by the pulse table only (not by the runs).
+    def edit(cfg):
+        cfg["studies"]["pulse"]["recovery_band_fraction"] = 0.1
+    _check(work, {"pulse_disturbance_table": {""}, "render_table": {"pulse_disturbance"}, **REPORT},
+           _edited_config(work, "pulse_band", edit))
