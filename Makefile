@@ -2,7 +2,8 @@
 #
 #   make            create .venv from environment.lock, install the package, run `snakemake -c2`
 #   make test       same environment, then snakemake --lint (.ci/lint_workflow.py), snakefmt --check,
-#                   pytest (all of tests/)
+#                   pytest (all of tests/), and the whole pipeline compared with tests/reference
+#                   (make reproduce-check)
 #   make test-fast  pytest without the `slow` and `pipeline` markers
 #   make lock       regenerate environment.lock from pyproject.toml (needs the package registries)
 #   make reference  refresh the committed reference outputs that CI compares against
@@ -36,7 +37,7 @@ PIP_COMPILE := CUSTOM_COMPILE_COMMAND="make lock" $(LOCK_BIN)/pip-compile \
 	--generate-hashes --extra test --all-build-deps --allow-unsafe --strip-extras \
 	--no-emit-index-url --no-emit-find-links --quiet
 
-.PHONY: all venv test test-fast lint lock lock-tools reference clean
+.PHONY: all venv test test-fast lint lock lock-tools reference reproduce-check clean
 
 all: $(INSTALLED)
 	$(BIN)/snakemake -c$(CORES)
@@ -68,6 +69,7 @@ endef
 
 test: lint
 	$(call run_pytest,tests/)
+	$(MAKE) reproduce-check
 
 test-fast: $(INSTALLED)
 	$(call run_pytest,-m "not slow and not pipeline" tests/)
@@ -87,10 +89,16 @@ $(LOCK_BIN)/pip-compile: requirements/lock-tools.txt
 	$(LOCK_BIN)/python -m pip install --quiet --require-hashes --no-deps -r requirements/lock-tools.txt
 	touch $@
 
-# TODO(reference outputs issue): hybridbalance.reference is built in a later issue; this target is
-# the agreed entry point for refreshing the committed reference outputs.
-reference: $(INSTALLED)
+# The deliberate update of the committed reference outputs (tests/reference/): run the whole
+# pipeline, then copy its tables, audit and claims there. Review `git diff tests/reference` before
+# committing. Never run by a test.
+reference: all
 	$(BIN)/python -m hybridbalance.reference update
+
+# The whole pipeline on the full config, then every table and the claim verdicts compared with the
+# committed references (per-column tolerances, timing excluded: hybridbalance.reference).
+reproduce-check: all
+	$(BIN)/python -m hybridbalance.reference compare
 
 clean:
 	rm -rf $(VENV) $(LOCK_VENV) .pytest_cache

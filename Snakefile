@@ -18,6 +18,7 @@ include: "workflow/rules/disturbance.smk"
 include: "workflow/rules/timing.smk"
 include: "workflow/rules/friction.smk"
 include: "workflow/rules/prototype.smk"
+include: "workflow/rules/robustness.smk"
 include: "workflow/rules/report.smk"
 
 
@@ -25,3 +26,4 @@ rule all:
     default_target: True
     input:
         all_artifacts(),
+        robustness_artifacts(),

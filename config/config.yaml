@@ -62,6 +62,10 @@ nmpc:                # Sect. 3.3, Eqs. 38-40 (every key: hybridbalance.controlle
   qpsol: qrqp
   expand: true
   warm_start: true
+  # Work bound per sample (real time): converged solves take 2-3 SQP iterations warm; without a bound,
+  # states beyond the recoverable region took up to 67 s per solve (see NMPCSettings.max_iter).
+  max_iter: 30
+  qp_max_iter: 100
   fallback: shifted_plan           # a failed solve applies the shifted previous plan, else saturated LQR
 
 smc:                 # Sect. 4.3.2 benchmark; tuned over 15-35 deg by hybridbalance.studies.smc_tuning
@@ -162,3 +166,36 @@ studies:
     # the table shows both regimes.
     initial_angle_deg: 10.0  # deg
     duration: 10.0     # s, paper: 10 s
+  recoverable:       # issue 8: largest recoverable initial angle vs torque bound (bisection)
+    controllers: [lqr, nmpc, hybrid, smc]
+    # Paper silent on u_max (Eq. 40); three bounds bracketing simulation.u_max keep the pipeline short
+    # (one NMPC job ~30 s); add 60 and 100 for a finer curve.
+    u_max_values: [40.0, 80.0, 120.0]   # N m per wheel
+    angle_min_deg: 0.0    # deg, equilibrium: recovered by definition, not simulated
+    angle_max_deg: 89.0   # deg, below the 90 deg overturn angle
+    tolerance_deg: 1.0    # deg, final bracket width (finer than the 5 deg steps of Tables 6-7)
+    duration: 4.0         # s, short: NMPC solves one NLP per sample; same for every controller
+    plant: ode
+    check_controller: nmpc  # coarse-grid check of the monotonicity that bisection assumes
+    check_u_max: 80.0     # N m
+    check_step_deg: 10.0  # deg
+  montecarlo:        # issue 8: robustness to occupant mass, friction, sensor noise, pulse
+    n_samples: 40         # -, ~2 s per sample (4 variants); 10^3-10^5 on a cluster
+    n_chunks: 2           # -, one job per chunk
+    seed: 20260513        # -, SeedSequence(seed, spawn_key=(i,)) for sample i
+    controllers: [lqr, smc, hybrid, hybrid_adaptive]  # hybrid_adaptive = Eq. 45 threshold
+    plant: contact        # friction sampled only on the contact plant
+    duration: 6.0         # s
+    occupant_mass_range: [30.0, 120.0]     # kg, uniform
+    friction_range: [0.1, 1.0]             # -, log-uniform
+    initial_angle_range_deg: [5.0, 15.0]   # deg, uniform, at rest
+    pulse_max: 80.0                        # N, |F| uniform in [0, pulse_max], random sign (paper max 80 N)
+    pulse_onset_range: [1.0, 3.0]          # s, uniform
+    pulse_duration: 0.1                    # s
+    noise_sd: [0.001, 0.001745, 0.01, 0.00873]  # m, rad, m/s, rad/s (1 mm, 0.1 deg, 1 cm/s, 0.5 deg/s)
+    adaptive_rho_range: [0.8, 1.2]         # -, rho_m clipped to Eq. 45's fitted range
+    controller_knows_parameters: false     # controllers keep Table 1; only the Eq. 45 threshold sees the mass
+    confidence: 0.95                       # -, Wilson score interval
+    mass_bin_edges: [30.0, 60.0, 90.0, 120.0]  # kg
+    body_com_height: 0.20                  # m, chair-body centroid above the axle (mass model)
+    body_radius_of_gyration: 0.30          # m, chair-body pitch radius of gyration (mass model)

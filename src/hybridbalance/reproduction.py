@@ -28,7 +28,10 @@ import pandas as pd
 
 __all__ = ["Claim", "evaluate_claims", "write_report", "CLAIM_COLUMNS"]
 
-CLAIM_COLUMNS = ["claim_id", "source", "statement", "paper_value", "our_value", "verdict", "reason"]
+CLAIM_COLUMNS = ["claim_id", "source", "statement", "paper_value", "our_value", "verdict", "reason", "wall_clock"]
+"""``wall_clock`` is true for claims decided on wall-clock measurements (Table B1): their values and,
+on a noisy machine, their verdicts may change between identical runs, so reference comparisons skip
+them (:mod:`hybridbalance.reference`)."""
 NOT_SETTLED = "not settled"
 
 
@@ -41,6 +44,7 @@ class Claim:
     our_value: str
     verdict: str
     reason: str
+    wall_clock: bool = False
 
     def row(self) -> dict[str, Any]:
         return {c: getattr(self, c) for c in CLAIM_COLUMNS}
@@ -336,7 +340,7 @@ def _c12(inp: _Inputs) -> Claim:
               "noisy (the per-trial ratios show the spread). The paper's absolute minutes (Simulink) are not "
               "comparable.")
     return Claim(12, "Table B1 / Sect. 4.3.4", "The hybrid needs less computation than NMPC alone.",
-                 "35.00 / 48.04 min = 0.73", ours, verdict, reason)
+                 "35.00 / 48.04 min = 0.73", ours, verdict, reason, wall_clock=True)
 
 
 def _c13(inp: _Inputs) -> Claim:

@@ -131,7 +131,8 @@ properties:
       warm_start: {type: boolean, description: "Start each solve from the shifted previous plan (-).", default: true}
       warm_start_dual: {type: boolean, description: "Also warm-start the multipliers (-).", default: true}
       initial_guess: {type: string, enum: [lqr_rollout, zeros], description: "Guess of a cold start (-).", default: lqr_rollout}
-      max_iter: {type: integer, description: "Iteration limit per solve (-).", default: 100, minimum: 1, maximum: 10000}
+      max_iter: {type: integer, description: "Iteration limit of the NLP solver per solve (-); bounds the work per sample (a hit is a counted failure with fallback).", default: 30, minimum: 1, maximum: 10000}
+      qp_max_iter: {type: integer, description: "Iteration limit of the qrqp QP solver inside each SQP iteration (-).", default: 100, minimum: 1, maximum: 100000}
       tol: {type: number, description: "Solver tolerance (-).", default: 1.0e-8, exclusiveMinimum: 0, maximum: 1}
       linear_solver: {type: string, description: "IPOPT linear solver (-).", default: mumps}
       solver_options: {type: object, additionalProperties: true, description: "Extra options passed to the CasADi solver unchanged (-): free-form, CasADi checks the names.", default: {}}
@@ -322,6 +323,51 @@ properties:
             uniqueItems: true
           initial_angle_deg: {type: number, description: "Initial pitch of the timed scenario (deg).", default: 45.0, exclusiveMinimum: 0, maximum: 89}
           duration: {$ref: "#/$defs/duration"}
+      recoverable:
+        description: "Recoverable-region map, issue 8 (hybridbalance.studies.recoverable): largest recoverable initial angle per controller and torque bound, by bisection."
+        type: object
+        additionalProperties: false
+        properties:
+          controllers: {$ref: "#/$defs/controllers", description: "Controllers mapped (-).", default: [lqr, nmpc, hybrid, smc]}
+          u_max_values: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0, maximum: 1000}, description: "Torque bounds swept (N m per wheel); bracket simulation.u_max.", default: [40.0, 80.0, 120.0]}
+          angle_min_deg: {type: number, description: "Lower bisection bound (deg); 0 = the equilibrium, recovered by definition and not simulated.", default: 0.0, minimum: 0, maximum: 88}
+          angle_max_deg: {type: number, description: "Upper bisection bound (deg), below the overturn angle.", default: 89.0, exclusiveMinimum: 0, exclusiveMaximum: 90}
+          tolerance_deg: {type: number, description: "Width of the final recovered/failed bracket (deg).", default: 1.0, exclusiveMinimum: 0, maximum: 45}
+          duration: {type: number, description: "Simulated time of each recoverability run (s); short because standalone NMPC solves one NLP per sample.", default: 4.0, exclusiveMinimum: 0, maximum: 600}
+          plant: {type: string, enum: [ode, contact], description: "Plant of the runs (-).", default: ode}
+          check_controller: {type: string, enum: [lqr, nmpc, hybrid, smc], description: "Controller of the coarse-grid monotonicity check (-).", default: nmpc}
+          check_u_max: {type: number, description: "Torque bound of the monotonicity check (N m).", default: 80.0, exclusiveMinimum: 0, maximum: 1000}
+          check_step_deg: {type: number, description: "Grid spacing of the monotonicity check, from check_step_deg to angle_max_deg (deg).", default: 10.0, exclusiveMinimum: 0, maximum: 89}
+      montecarlo:
+        description: "Monte-Carlo robustness, issue 8 (hybridbalance.studies.montecarlo): occupant mass, friction, sensor noise, pulse; fixed and Eq. 45 thresholds."
+        type: object
+        additionalProperties: false
+        properties:
+          n_samples: {type: integer, description: "Number of samples, each run with every variant (-).", default: 40, minimum: 1, maximum: 10000000}
+          n_chunks: {type: integer, description: "Jobs the samples are split into (contiguous blocks; <= n_samples) (-).", default: 2, minimum: 1, maximum: 100000}
+          seed: {type: integer, description: "Root entropy of the numpy SeedSequence; sample i uses spawn_key (i,) (-).", default: 20260513, minimum: 0, maximum: 18446744073709551615}
+          controllers:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: string, enum: [lqr, nmpc, smc, hybrid, hybrid_adaptive]}
+            description: "Variants run on each sample; hybrid_adaptive = hybrid with the Eq. 45 threshold (-)."
+            default: [lqr, smc, hybrid, hybrid_adaptive]
+          plant: {type: string, enum: [ode, contact], description: "Plant; friction is sampled only on 'contact' (-).", default: contact}
+          duration: {type: number, description: "Simulated time of each run (s).", default: 6.0, exclusiveMinimum: 0, maximum: 600}
+          occupant_mass_range: {type: array, minItems: 2, maxItems: 2, items: {type: number, exclusiveMinimum: 0, maximum: 500}, description: "Occupant mass, uniform (kg).", default: [30.0, 120.0]}
+          friction_range: {type: array, minItems: 2, maxItems: 2, items: {type: number, exclusiveMinimum: 0, maximum: 5}, description: "Wheel-ground friction coefficient, log-uniform (-).", default: [0.1, 1.0]}
+          initial_angle_range_deg: {type: array, minItems: 2, maxItems: 2, items: {type: number, minimum: 0, maximum: 89}, description: "Initial pitch, uniform, at rest (deg).", default: [5.0, 15.0]}
+          pulse_max: {type: number, description: "Pulse magnitude uniform in [0, pulse_max] with random sign (N).", default: 80.0, minimum: 0, maximum: 2000}
+          pulse_onset_range: {type: array, minItems: 2, maxItems: 2, items: {type: number, minimum: 0, maximum: 600}, description: "Pulse onset, uniform (s).", default: [1.0, 3.0]}
+          pulse_duration: {type: number, description: "Pulse length (s).", default: 0.1, exclusiveMinimum: 0, maximum: 60}
+          noise_sd: {type: array, minItems: 4, maxItems: 4, items: {type: number, minimum: 0, maximum: 10}, description: "Measurement-noise SDs on (y, theta, ydot, thetadot) (m, rad, m/s, rad/s).", default: [0.001, 0.001745, 0.01, 0.00873]}
+          adaptive_rho_range: {type: array, minItems: 2, maxItems: 2, items: {type: number, exclusiveMinimum: 0, maximum: 1.9}, description: "rho_m is clipped to this range before Eq. 45 (-); the paper's fit range.", default: [0.8, 1.2]}
+          controller_knows_parameters: {type: boolean, description: "Controllers use the sampled parameters (true) or the nominal Table 1 model (false) (-).", default: false}
+          confidence: {type: number, description: "Confidence level of the Wilson score intervals (-).", default: 0.95, exclusiveMinimum: 0, exclusiveMaximum: 1}
+          mass_bin_edges: {type: array, minItems: 2, items: {type: number, exclusiveMinimum: 0, maximum: 500}, description: "Occupant-mass bins of the success table, besides 'all' (kg).", default: [30.0, 60.0, 90.0, 120.0]}
+          body_com_height: {type: number, description: "Chair-body centroid height above the axle in the occupant-mass model (m).", default: 0.20, exclusiveMinimum: 0, maximum: 2}
+          body_radius_of_gyration: {type: number, description: "Chair-body pitch radius of gyration in the occupant-mass model (m).", default: 0.30, exclusiveMinimum: 0, maximum: 2}
       friction:
         description: "Flat-ground friction study, Sect. 4.3.6, Table 8 / Fig. C1 (hybridbalance.studies.friction), on the contact plant."
         type: object

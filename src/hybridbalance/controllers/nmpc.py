@@ -102,8 +102,15 @@ class NMPCSettings:
     """Guess for a cold start (first call, after a pause, or with ``warm_start=False``):
     'lqr_rollout' (saturated LQR simulated on the prediction model) or 'zeros'
     (CasADi's default guess; used by the benchmark's baseline)."""
-    max_iter: int = 100
-    """Iteration limit of the NLP solver (1 for 'rti' regardless)."""
+    max_iter: int = 30
+    """Iteration limit of the NLP solver (1 for 'rti' regardless). A real-time controller must bound
+    its work per sample: converged solves here take 2-3 SQP iterations warm and < 20 cold, while
+    hopeless states (e.g. 66 deg at 120 N m, beyond the recoverable region) ran 100 iterations of up
+    to 67 s per solve; a solve that hits the limit is a counted failure with the fallback input."""
+    qp_max_iter: int = 100
+    """Iteration limit of the QP solver inside each SQP iteration (qrqp ``max_iter``, CasADi's
+    default 1000); bounds the same pathological solves (measured: max solve 0.96 s instead of 6 s
+    at 66 deg, 120 N m, with identical results where the solves converge)."""
     tol: float = 1e-8
     """Convergence tolerance of the NLP solver (IPOPT ``tol``; SQP ``tol_pr``/``tol_du``)."""
     linear_solver: str = "mumps"
@@ -130,8 +137,8 @@ class NMPCSettings:
             raise ValueError("nmpc: need Q (4 values >= 0), R > 0, terminal_weight >= 0")
         if self.initial_guess not in ("lqr_rollout", "zeros"):
             raise ValueError(f"nmpc.initial_guess must be 'lqr_rollout' or 'zeros', got {self.initial_guess!r}")
-        if self.max_iter < 1 or self.tol <= 0:
-            raise ValueError("nmpc: need max_iter >= 1 and tol > 0")
+        if self.max_iter < 1 or self.qp_max_iter < 1 or self.tol <= 0:
+            raise ValueError("nmpc: need max_iter >= 1, qp_max_iter >= 1 and tol > 0")
 
     @classmethod
     def from_mapping(cls, mapping: Mapping[str, Any]) -> "NMPCSettings":
@@ -228,7 +235,7 @@ class _Transcription:
                          "hessian_approximation": "exact"})
             qo: dict[str, Any] = {"error_on_fail": False}
             if s.qpsol == "qrqp":
-                qo.update({"print_iter": False, "print_header": False})
+                qo.update({"print_iter": False, "print_header": False, "max_iter": int(s.qp_max_iter)})
             elif s.qpsol == "qpoases":
                 qo.update({"printLevel": "none"})
             elif s.qpsol == "osqp":
