@@ -107,6 +107,8 @@ rule robustness_monotonicity_check:
             "studies.recoverable.check_controller",
             "studies.recoverable.check_u_max",
             "studies.recoverable.check_step_deg",
+            # the check runs at check_u_max, not at the study's bound
+            drop=["simulation.u_max"],
         ),
     script:
         "../scripts/robustness_monotonicity_check.py"
