@@ -70,6 +70,29 @@ def _check(work: Path, expected: dict, configfile: str = TEST_CONFIG) -> None:
             assert labels[rule] == want, (rule, sorted(labels[rule]), sorted(want))
 
 
+# Beyond-the-paper robustness rules (workflow/rules/robustness.smk), when the Snakefile includes
+# them. Test config: recoverable {lqr, hybrid} x u_max {60, 100} N m plus the LQR monotonicity
+# check; Monte-Carlo in 2 chunks (lqr, hybrid_adaptive). Every robustness job has the same code
+# inputs (ROBUSTNESS_CODE: every controller, both plants), so any of those modules reruns all.
+ROB_RECOVERABLE_DOWNSTREAM = {"robustness_recoverable_table": {""}, "robustness_recoverable_figure": {""}}
+ROB_MONTECARLO = {"robustness_montecarlo_chunk": {"0", "1"}, "robustness_montecarlo_aggregate": {""},
+                  "robustness_montecarlo_figure": {""}}
+ROB_ALL = {"robustness_recoverable_job": {"lqr_60", "lqr_100", "hybrid_60", "hybrid_100"},
+           "robustness_monotonicity_check": {""}, **ROB_RECOVERABLE_DOWNSTREAM, **ROB_MONTECARLO}
+# Jobs that read the hybrid's or the NMPC's settings: the hybrid's recoverable jobs, every
+# Monte-Carlo chunk (their config carries all controller sections); not the LQR check.
+ROB_HYBRID = {"robustness_recoverable_job": {"hybrid_60", "hybrid_100"}, **ROB_RECOVERABLE_DOWNSTREAM,
+              **ROB_MONTECARLO}
+
+
+def _robustness(work: Path, jobs: dict) -> dict:
+    """The robustness ``jobs`` to expect: ``jobs`` if the workflow includes the robustness rules,
+    else none."""
+    included = any(line.strip() == 'include: "workflow/rules/robustness.smk"'
+                   for line in (work / "Snakefile").read_text().splitlines())
+    return jobs if included else {}
+
+
 def _edited_config(work: Path, name: str, edit) -> str:
     """A copy of the test config with ``edit(cfg)`` applied; returns its path relative to ``work``."""
     cfg = yaml.safe_load((work / TEST_CONFIG).read_text())
@@ -154,6 +177,7 @@ def test_theta_sw(work):
         "render_table": {"table5_large_angle", "table6_smc", "table7_recoverability", "pulse_disturbance",
                          "step_disturbance", "table8_friction", "tableB1_timing"},
         **REPORT,
+        **_robustness(work, ROB_HYBRID),
     }, _edited_config(work, "theta_sw", edit))
 
 
@@ -170,6 +194,9 @@ def test_u_max(work):
         **TIMING_DOWNSTREAM,
         "render_table": ALL_RENDERED - {"table1_parameters"},
         **REPORT,
+        # Recoverable jobs and the check set their own bounds (u_max_values, check_u_max); the
+        # Monte-Carlo samples use simulation.u_max, the figure marks it.
+        **_robustness(work, {**ROB_MONTECARLO, "robustness_recoverable_figure": {""}}),
     }, _edited_config(work, "u_max", edit))
 
 
@@ -177,7 +204,7 @@ def test_nmpc_weight(work):
     # nmpc.R (test config: nmpc {} -> the main config's R = 0.1): NMPC and hybrid runs, the twin.
     def edit(cfg):
         cfg["nmpc"] = {"R": 0.2}
-    _check(work, NMPC_DEPENDENT, _edited_config(work, "nmpc_R", edit))
+    _check(work, {**NMPC_DEPENDENT, **_robustness(work, ROB_HYBRID)}, _edited_config(work, "nmpc_R", edit))
 
 
 def test_step_onset_touches_only_the_step_study(work):
@@ -220,20 +247,22 @@ def test_edit_of_smc_module_reruns_the_smc_runs(work):
     # controllers/smc.py is a code input of the SMC closed loops only (Tables 6-7 after them).
     with _edited_module(work, "controllers/smc.py"):
         _check(work, {"initial_angle_run": {"smc_15", "smc_45"}, "smc_tables": {""},
-                      "render_table": {"table6_smc", "table7_recoverability"}, **REPORT})
+                      "render_table": {"table6_smc", "table7_recoverability"}, **REPORT,
+                      **_robustness(work, ROB_ALL)})
     _check(work, {})
 
 
 def test_edit_of_contact_plant_reruns_the_friction_runs(work):
     with _edited_module(work, "plants/contact.py"):
-        _check(work, {"friction_run": {"0.100"}, **FRICTION_DOWNSTREAM, "render_table": {"table8_friction"}, **REPORT})
+        _check(work, {"friction_run": {"0.100"}, **FRICTION_DOWNSTREAM, "render_table": {"table8_friction"}, **REPORT,
+                      **_robustness(work, ROB_ALL)})
     _check(work, {})
 
 
 def test_edit_of_nmpc_module_reruns_what_an_nmpc_weight_reruns(work):
     # Every job whose controller builds an NMPC (NMPC, hybrid, the twin's hybrid).
     with _edited_module(work, "controllers/nmpc.py"):
-        _check(work, NMPC_DEPENDENT)
+        _check(work, {**NMPC_DEPENDENT, **_robustness(work, ROB_ALL)})
     _check(work, {})
 
 
