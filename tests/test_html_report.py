@@ -1,0 +1,104 @@
+"""The Snakemake HTML report (issue 7): after a run of the test config, ``snakemake --report``
+writes one self-contained page (no external script, style sheet or image) that embeds every
+figure of paper_figures/ byte for byte, each with its caption from workflow/report/*.rst, and the
+reproduction report.
+
+The report items and their captions are read from the rules (``report(..., caption=...)`` in
+workflow/rules/*.smk), so a figure added to the workflow is checked without editing this test.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+import re
+from pathlib import Path
+
+import pytest
+
+from pipeline_helpers import TEST_CONFIG, shared_cold_run, snakemake
+
+pytestmark = [pytest.mark.pipeline, pytest.mark.slow]
+
+_REPORT_ITEM = re.compile(r'report\(\s*"([^"]+)",\s*caption="\.\./report/([^"]+)"', re.S)
+
+
+def _declared_items(work: Path) -> dict[str, str]:
+    """Report outputs of the included rule files -> caption file name."""
+    included = re.findall(r'^include:\s*"([^"]+)"', (work / "Snakefile").read_text(), re.M)
+    items = {}
+    for rel in included:
+        items.update(dict(_REPORT_ITEM.findall((work / rel).read_text())))
+    return items
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    """(work dir, report text, its ``results`` mapping) of the shared run's HTML report."""
+    work, _ = shared_cold_run(tmp_path_factory)
+    out = tmp_path_factory.mktemp("html_report") / "report.html"
+    # -c: timing_trial asks for workflow.cores threads, which must be defined for the report too.
+    snakemake(["-c2", "--configfile", TEST_CONFIG, "--report", str(out)], cwd=work, timeout=300)
+    text = out.read_text()
+    start = text.index("var results = {") + len("var results = ")
+    results, _ = json.JSONDecoder().raw_decode(text, start)
+    return work, text, results
+
+
+def _words(text: str) -> list[str]:
+    return text.split()
+
+
+def _rst_text(rst: str) -> list[str]:
+    # inline markup of the captions: ``literal``, **strong**, *emphasis*
+    return _words(re.sub(r"``|\*\*|\*", "", rst))
+
+
+def _html_text(fragment: str) -> list[str]:
+    return _words(html.unescape(re.sub(r"<[^>]+>", "", fragment)))
+
+
+def test_report_is_self_contained(report):
+    _, text, _ = report
+    assert text.lstrip().lower().startswith("<!doctype html>")
+    # Every resource a tag loads is inline (a data: URI), none is fetched from a file or the web.
+    external = [m.group(0) for m in re.finditer(r'<(?:script|link|img|iframe|source|embed)\b[^>]*?\b(?:src|href)="([^"]*)"', text)
+                if not m.group(1).startswith(("data:", "#"))]
+    assert not external, external[:5]
+
+
+def test_every_figure_is_embedded_byte_for_byte(report):
+    work, _, results = report
+    declared = _declared_items(work)
+    assert set(results) == set(declared), (sorted(set(declared) - set(results)), sorted(set(results) - set(declared)))
+    figures = sorted(p.relative_to(work).as_posix() for p in (work / "paper_figures").glob("*.p[dn][fg]"))
+    pngs = [f for f in figures if f.endswith(".png")]
+    assert len(pngs) >= 10, pngs
+    for rel in figures:
+        assert rel in results, f"{rel} is not in the HTML report"
+        uri = results[rel]["data_uri"]
+        head, payload = uri.split(",", 1)
+        assert head.startswith("data:") and head.endswith(";base64") and f"filename={Path(rel).name};" in head, head
+        assert base64.b64decode(payload) == (work / rel).read_bytes(), rel
+    assert "paper_figures/reproduction.md" in results
+
+
+def test_every_item_has_its_caption(report):
+    work, _, results = report
+    for rel, caption_file in _declared_items(work).items():
+        want = _rst_text((work / "workflow/report" / caption_file).read_text())
+        assert len(want) >= 10, caption_file
+        assert _html_text(results[rel]["caption"]) == want, (rel, caption_file)
+
+
+@pytest.mark.parametrize("item, phrase", [
+    ("paper_figures/fig5_large_angle.png", "Pitch angle (top) and single-wheel torque (bottom) of hybrid, LQR and NMPC"),
+    ("paper_figures/figD1_step_disturbance.png", "paper: 3.62, 5.89, 8.11 deg"),
+    ("paper_figures/fig6_prototype.png", "simulated prototype twin"),
+    ("paper_figures/fig3_linearisation_error.pdf", "Mismatch of the pitch angular acceleration"),
+    ("paper_figures/reproduction.md", "One entry per claim of the paper"),
+])
+def test_caption_phrases(report, item, phrase):
+    _, _, results = report
+    assert " ".join(phrase.split()) in " ".join(_html_text(results[item]["caption"]))
