@@ -211,9 +211,10 @@ def _c6(inp: _Inputs) -> Claim:
                                                       for c, v in sorted(ts.items())))
     verdict = "reproduced" if all(wins) else ("partly" if any(wins) else "not reproduced")
     reason = ("Settling times are set by the torque bound and sample time, which the paper does not state ("
-              + _setting_note(inp) + "). With the same weights, our hybrid is not faster than LQR because LQR, "
-              "saturated at u_max, already recovers from 45 deg and the NMPC's Eq. 38 cost (no terminal term) "
-              "trades speed for its state weights.") if not all(wins) else "Same ranking."
+              + _setting_note(inp) + "). With Eq. 39's weights (wheel position y weighted 500 against pitch 1000, "
+              "no terminal term, 1 s horizon) our NMPC also steers the wheel back towards y = 0 during the "
+              "recovery, which costs pitch settling time (Fig. 5), and the hybrid inherits that transient until "
+              "it hands over to LQR at theta_sw.") if not all(wins) else "Same ranking."
     return Claim(6, "Table 5 / Sect. 4.3.3", "The hybrid settles fastest at 35, 40 and 45 deg.",
                  "hybrid 0.650/0.666/0.797 s vs LQR 2.886/1.102/0.942 s vs NMPC 9.021/9.021/3.976 s", "; ".join(parts),
                  verdict, reason)
@@ -230,9 +231,12 @@ def _c7(inp: _Inputs) -> Claim:
         parts.append(f"{float(ang):g} deg: slowest {max(ts, key=ts.get)}, largest SD {max(sd, key=sd.get)}")
     both = [a and b for a, b in zip(slow, osc)]
     verdict = "reproduced" if all(both) else ("partly" if any(slow) or any(osc) else "not reproduced")
-    reason = ("Our NMPC (exact model, converged SQP solves at every sample, no terminal term) shows no residual "
-              "oscillation: its steady state is as quiet as LQR's. The paper's NMPC oscillation (SD 1.3 deg) suggests "
-              "solver or model effects it does not describe.") if not all(osc) else "Same ranking."
+    sd_n = [_num(v) for c, v in zip(t5["controller"], t5["steady_state_sd_deg"]) if c == "nmpc"]
+    reason = (f"Our NMPC (prediction model = plant, converged solves at every sample) has no residual oscillation "
+              f"(steady-state SD at most {max(v for v in sd_n if v is not None):.4f} deg). The paper's NMPC "
+              "oscillation (SD 1.3 deg) suggests a model-plant mismatch or solver effects it does not describe."
+              ) if not all(osc) and sd_n and all(v is not None for v in sd_n) else (
+              "Same ranking." if all(both) else "See the per-angle ranking.")
     return Claim(7, "Table 5 / Sect. 4.3.3", "NMPC alone settles slowest, with the largest residual oscillation.",
                  "NMPC slowest and largest SD at 35, 40, 45 deg", "; ".join(parts), verdict, reason)
 
@@ -247,11 +251,24 @@ def _c8(inp: _Inputs) -> Claim:
     hybrid_ok = all(got.get(k) == v for k, v in want.items() if k[0] == "hybrid" and k in got)
     smc_ok = all(got.get(k) == v for k, v in want.items() if k[0] == "smc" and k in got)
     verdict = "reproduced" if match and all(match.values()) else ("partly" if hybrid_ok or smc_ok else "not reproduced")
-    reason = ("Recoverability is decided by the unstated torque bound: at our u_max the tuned SMC (regular-form "
-              "sliding surface, tuned fairly over 15-35 deg) recovers from 40 and 45 deg too; the paper's SMC/hybrid "
-              "split appears only at u_max of about 40-45 N m, where saturated LQR and our NMPC also fail at 45 deg "
-              "(see the recoverable-angle-vs-torque study). The paper does not give its SMC design.") if not smc_ok else (
-              "Same outcomes.")
+    reason = "Same outcomes." if smc_ok else (
+        "Recoverability is decided by the unstated torque bound (our u_max = "
+        f"{inp.setting('simulation.u_max')} N m): the tuned SMC (regular-form sliding surface, tuned over "
+        "15-35 deg) recovers from 40 and 45 deg too. The paper does not give its SMC design.")
+    try:  # the recoverable-angle-vs-torque study says whether any bound gives the paper's pattern
+        rec = inp.table("recoverable_angle_vs_torque")
+        ang = {(r["controller"], float(r["u_max_Nm"])): _num(r["recoverable_angle_deg"]) for _, r in rec.iterrows()}
+        bounds = sorted({u for _, u in ang})
+        pattern = [u for u in bounds if (ang.get(("smc", u)) or 0) >= 35 and (ang.get(("smc", u)) or 0) < 40
+                   and (ang.get(("hybrid", u)) or 0) >= 45]
+        summary = "; ".join(f"{u:g} N m: SMC {_fmt(ang.get(('smc', u)), 1)}, hybrid {_fmt(ang.get(('hybrid', u)), 1)} deg"
+                            for u in bounds)
+        reason += (f" Largest recoverable angle by bisection ({summary}): "
+                   + (f"the paper's pattern (SMC 35-40 deg, hybrid >= 45 deg) holds at {pattern} N m."
+                      if pattern else "no swept torque bound gives the paper's pattern (SMC fails at 40 deg while "
+                      "the hybrid holds 45 deg); both controllers' limits grow together with u_max."))
+    except FileNotFoundError:
+        pass
     return Claim(8, "Table 7 / Sect. 4.3.3", "SMC fails at 40 and 45 deg and holds at 15-35 deg; the hybrid holds at "
                  "all five angles.", "SMC stable 15/25/35, failed 40/45; hybrid stable at all", ours, verdict, reason)
 

@@ -279,6 +279,7 @@ REPORT_TABLES = [
         "table8_friction",
         "tableB1_timing",
         "fig6_prototype_metrics",
+        "recoverable_angle_vs_torque",
     )
 ]
 REPORT_SETTINGS = [
