@@ -174,6 +174,15 @@ def kill_group(proc: subprocess.Popen, sig=signal.SIGKILL, timeout: float = 30) 
     except ProcessLookupError:
         pass
     proc.wait(timeout=timeout)
+    # The jobs Snakemake started are in the group too: wait until none is left.
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        try:
+            os.killpg(proc.pid, 0)
+        except ProcessLookupError:
+            return
+        time.sleep(0.2)
+    raise AssertionError(f"processes of group {proc.pid} survived signal {sig}")
 
 
 # One completed cold run of the test config per pytest session, shared by the test modules that
