@@ -330,3 +330,55 @@ def all_artifacts():
         "paper_figures/reproduction.md",
     ]
     return tables + rendered + figures + extra
+
+
+# Beyond the paper (robustness.smk): code, config keys and file names of the robustness studies.
+ROBUSTNESS_CODE = [
+    *SIMULATION_CODE,
+    *CONTROLLER_CODE["hybrid"],
+    "controllers/smc.py",
+    "plants/contact.py",
+    "studies/threshold.py",
+    "studies/recoverable.py",
+]
+RECOVERABLE_KEYS = [
+    f"studies.recoverable.{k}"
+    for k in ("angle_min_deg", "angle_max_deg", "tolerance_deg", "duration", "plant")
+]
+MONTECARLO_RUN_SECTIONS = [
+    "parameters",
+    "model",
+    "simulation",
+    "metrics",
+    "lqr",
+    "nmpc",
+    "hybrid",
+    "smc",
+    "contact",
+    "studies.montecarlo",
+]
+
+
+def recoverable_jobs():
+    s = STUDIES["recoverable"]
+    return [
+        f"results/robustness/recoverable/{c}_umax{fmt_num(u)}Nm.json"
+        for c in s["controllers"]
+        for u in s["u_max_values"]
+    ]
+
+
+def montecarlo_chunks():
+    n = STUDIES["montecarlo"]["n_chunks"]
+    return [f"results/robustness/montecarlo/chunk{k}.csv" for k in range(n)]
+
+
+def robustness_artifacts():
+    return [
+        "results/tables/recoverable_angle_vs_torque.csv",
+        "results/tables/recoverable_monotonicity_check.csv",
+        *figure("fig_recoverable_angle_vs_torque"),
+        "results/tables/montecarlo_success.csv",
+        "results/tables/montecarlo_settling.csv",
+        *figure("fig_montecarlo_robustness"),
+    ]

@@ -43,7 +43,7 @@ rule prototype_ingest:
         ENV
     params:
         root=PROTOTYPE.get("root"),
-        out_dir="results/prototype",
+        out_dir=lambda w, output: os.path.dirname(output.tables[0]),
     script:
         "../scripts/prototype_ingest.py"
 

@@ -4,8 +4,9 @@
 #   snakemake --profile workflow/profiles/slurm [--config ...] [targets]
 #
 # Site-specific settings (account, partition) are not set here: give them on the command line, e.g.
-#   --default-resources slurm_account=myproject slurm_partition=compute
-# or copy this directory and add them under default-resources. On a cluster without an accounting
+#   --default-resources mem_mb=2000 runtime=60 slurm_account=myproject slurm_partition=compute
+# (the command-line list replaces default-resources below, so repeat mem_mb and runtime), or copy this
+# directory and add them under default-resources. On a cluster without an accounting
 # database (slurmdbd), add  --slurm-no-account --slurm-status-command squeue  (as the local test does).
 
 executor: slurm
