@@ -115,12 +115,15 @@ FRICTION_DOWNSTREAM = {"table8_friction": {""}, "figC1_friction": {""}}
 TIMING_DOWNSTREAM = {"timing_table": {""}}
 TWIN_DOWNSTREAM = {"prototype_ingest": {""}, "fig6_prototype": {""}}
 REPORT = {"reproduction_report": {""}}
+# The model-variant runs (motor reaction torque on the body) repeat the initial-angle cases.
+REACTION = {"reaction_torque_tables": {""}}
 
 # Jobs that read the nmpc section: every hybrid or NMPC closed loop (threshold, initial angle,
 # disturbance, timing, friction) and the prototype twin (its hybrid takes the nmpc section).
 NMPC_DEPENDENT = {
     "threshold_run": 12,
     "initial_angle_run": {"nmpc_35", "nmpc_45", "hybrid_15", "hybrid_35", "hybrid_45"},
+    "reaction_torque_run": {"nmpc_35", "nmpc_45", "hybrid_15", "hybrid_35", "hybrid_45"}, **REACTION,
     "disturbance_run": {"pulse_50", "pulse_80", "step_10", "step_30"},
     "timing_trial": {"nmpc_1", "nmpc_2", "hybrid_1", "hybrid_2"},
     "friction_run": {"0.100"},
@@ -167,6 +170,7 @@ def test_theta_sw(work):
         cfg["hybrid"]["theta_sw"] = 0.08
     _check(work, {
         "initial_angle_run": {"hybrid_15", "hybrid_35", "hybrid_45"},
+        "reaction_torque_run": {"hybrid_15", "hybrid_35", "hybrid_45"}, **REACTION,
         "disturbance_run": {"pulse_50", "pulse_80", "step_10", "step_30"},
         "timing_trial": {"hybrid_1", "hybrid_2"},
         "friction_run": {"0.100"},
@@ -189,6 +193,7 @@ def test_u_max(work):
         cfg["simulation"]["u_max"] = 70.0
     _check(work, {
         "threshold_run": 12, "initial_angle_run": 9, "disturbance_run": 4, "timing_trial": 4, "friction_run": 1,
+        "reaction_torque_run": 9, **REACTION,
         "linearisation_error": {""}, "fig3_linearisation_error": {""}, "fig2_framework": {""},
         **THRESHOLD_DOWNSTREAM, **ANGLE_DOWNSTREAM, **DISTURBANCE_DOWNSTREAM, **FRICTION_DOWNSTREAM,
         **TIMING_DOWNSTREAM,
@@ -247,6 +252,7 @@ def test_edit_of_smc_module_reruns_the_smc_runs(work):
     # controllers/smc.py is a code input of the SMC closed loops only (Tables 6-7 after them).
     with _edited_module(work, "controllers/smc.py"):
         _check(work, {"initial_angle_run": {"smc_15", "smc_45"}, "smc_tables": {""},
+                      "reaction_torque_run": {"smc_15", "smc_45"}, **REACTION,
                       "render_table": {"table6_smc", "table7_recoverability"}, **REPORT,
                       **_robustness(work, ROB_ALL)})
     _check(work, {})

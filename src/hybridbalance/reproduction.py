@@ -454,6 +454,31 @@ def _md_table(df: pd.DataFrame) -> str:
     return "\n".join([head, sep, *body])
 
 
+def reaction_torque_section(results: Path) -> list[str]:
+    """Report section: Tables 5 and 7 with the paper's model and with the motor reaction torque.
+
+    The contact plant matches the reduced model only with ``model.body_reaction_torque`` on
+    (``tests/test_contact.py``); this shows what that modelling assumption does to the results.
+    """
+    out = ["## Effect of the modelling assumption found by the contact plant: motor reaction torque", "",
+           "The paper's Eq. 31 applies the wheel torque to the wheels only. Our pymunk contact plant, with equal "
+           "and opposite torques on wheel and body as in a hub motor, agrees with the reduced model to 0.015 deg only "
+           "when the reaction torque -2u acts on the body as well (1.34 deg off with the paper's form). Below, the "
+           "same cases with `model.body_reaction_torque: true` for plant and controllers (rules "
+           "`reaction_torque_run`, `reaction_torque_tables`) beside the paper-form results.", ""]
+    try:
+        for name, keys in (("table5_large_angle", ["initial_angle_deg", "controller"]),
+                           ("table7_recoverability", ["controller", "initial_angle_deg"])):
+            a = pd.read_csv(results / "tables" / f"{name}.csv", dtype=str, keep_default_na=False)
+            b = pd.read_csv(results / "tables" / f"{name}_reaction_torque.csv", dtype=str, keep_default_na=False)
+            cols = [c for c in ("settling_time_s", "steady_state_error_deg", "outcome") if c in a.columns]
+            m = a[keys + cols].merge(b[keys + cols], on=keys, suffixes=(" (paper model)", " (reaction torque)"))
+            out += [f"### {name} (`results/tables/{name}_reaction_torque.csv`)", "", _md_table(m), ""]
+    except FileNotFoundError as exc:
+        out += [f"not available: {exc}", ""]
+    return out
+
+
 def write_report(results: str | Path, paper: str | Path, cfg: Mapping[str, Any], claims_csv: str | Path,
                  report_md: str | Path) -> pd.DataFrame:
     """Write ``claims.csv`` and ``reproduction.md``; returns the claims table."""
@@ -480,6 +505,7 @@ def write_report(results: str | Path, paper: str | Path, cfg: Mapping[str, Any],
             lines += [f"### {title} (`results/tables/{name}.csv`)", "", _md_table(side_by_side(name, results, paper, keys)), ""]
         except (FileNotFoundError, KeyError) as exc:
             lines += [f"### {title}", "", f"not available: {exc}", ""]
+    lines += reaction_torque_section(results)
     lines += ["## Errata: misprints in the paper's equations", "", _md_table(errata_table()), ""]
     audit = results / "audit" / "paper_consistency.csv"
     if audit.is_file():

@@ -211,6 +211,18 @@ def recoverability_runs(ext):
     ]
 
 
+def reaction_torque_config(controller):
+    """run_config with the motors' reaction torque on the body (issue 5 model variant)."""
+    cfg = run_config(controller)
+    cfg["model"] = {**cfg.get("model", {}), "body_reaction_torque": True}
+    return cfg
+
+
+def reaction_torque_runs(which, ext):
+    runs = large_angle_runs(ext) if which == "large_angle" else recoverability_runs(ext)
+    return [r.replace("/initial_angle/", "/reaction_torque/") for r in runs]
+
+
 def disturbance_runs(kind, ext):
     return [
         f"results/runs/{kind}/{fmt_num(m)}N.{ext}"
@@ -280,6 +292,8 @@ REPORT_TABLES = [
         "tableB1_timing",
         "fig6_prototype_metrics",
         "recoverable_angle_vs_torque",
+        "table5_large_angle_reaction_torque",
+        "table7_recoverability_reaction_torque",
     )
 ]
 REPORT_SETTINGS = [
@@ -325,6 +339,8 @@ def all_artifacts():
         "results/tables/table4_sensitivity_candidates.csv",
         "results/audit/paper_consistency.csv",
         "results/tables/fig6_prototype_metrics.csv",
+        "results/tables/table5_large_angle_reaction_torque.csv",
+        "results/tables/table7_recoverability_reaction_torque.csv",
         "results/audit/errata.csv",
         "results/report/claims.csv",
         "paper_figures/reproduction.md",

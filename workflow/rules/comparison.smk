@@ -81,3 +81,46 @@ rule fig5_large_angle:
         ENV
     script:
         "../scripts/fig5_large_angle.py"
+
+
+# Issue 5: the same cases with the modelling assumption the contact plant exposed switched on
+# (model.body_reaction_torque: the hub motors' reaction torque -2u acts on the body, for plant and
+# controllers alike); the reproduction report sets the two Table 5/7 versions side by side.
+rule reaction_torque_run:
+    input:
+        code=lambda w: simulation_code(w.controller, "studies/comparison.py"),
+    output:
+        trajectory="results/runs/reaction_torque/{controller}_{angle}deg.csv",
+        meta="results/runs/reaction_torque/{controller}_{angle}deg.json",
+    log:
+        "logs/reaction_torque_run/{controller}_{angle}deg.log",
+    benchmark:
+        "benchmarks/out/reaction_torque_run/{controller}_{angle}deg.tsv"
+    conda:
+        ENV
+    params:
+        cfg=lambda w: reaction_torque_config(w.controller),
+        duration=STUDIES["large_angle"]["duration"],
+    script:
+        "../scripts/initial_angle_run.py"
+
+
+rule reaction_torque_tables:
+    input:
+        trajectories=reaction_torque_runs("large_angle", "csv"),
+        metas=reaction_torque_runs("large_angle", "json"),
+        rec_trajectories=reaction_torque_runs("recoverability", "csv"),
+        rec_metas=reaction_torque_runs("recoverability", "json"),
+        code=code("studies/comparison.py", "studies/cases.py", "metrics.py"),
+    output:
+        table5="results/tables/table5_large_angle_reaction_torque.csv",
+        table7="results/tables/table7_recoverability_reaction_torque.csv",
+    log:
+        "logs/reaction_torque_tables/reaction_torque_tables.log",
+    conda:
+        ENV
+    params:
+        cfg=subconfig("metrics"),
+        controllers=STUDIES["smc_benchmark"]["controllers"],
+    script:
+        "../scripts/reaction_torque_tables.py"

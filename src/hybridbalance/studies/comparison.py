@@ -102,3 +102,14 @@ def write_smc_tables(smc_files, recoverability_files, cfg: Mapping[str, Any], co
     """Write Table 6 (SMC runs) and Table 7 (SMC and hybrid runs)."""
     write_table(smc_table(smc_files, cfg), table6_csv)
     write_table(recoverability_table(recoverability_files, cfg, controllers), table7_csv)
+
+
+def write_reaction_torque_tables(large_angle_files, recoverability_files, cfg: Mapping[str, Any],
+                                 controllers: Sequence[str], table5_csv: str | Path, table7_csv: str | Path) -> None:
+    """Tables 5 and 7 of the runs with ``model.body_reaction_torque = true`` (same cases, same code).
+
+    The modelling assumption that the contact plant exposed (the paper's Eq. 31 has no motor
+    reaction torque on the body); the reproduction report compares these with the paper-form tables.
+    """
+    write_table(large_angle_table(large_angle_files, cfg), table5_csv)
+    write_table(recoverability_table(recoverability_files, cfg, controllers), table7_csv)
