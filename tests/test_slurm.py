@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -58,7 +59,12 @@ PIPELINE_FORCERUN: tuple[str, ...] = (
     "robustness_montecarlo_aggregate",
 )
 # Extra Snakemake arguments for both runs: the small test configuration (few samples, few chunks).
-PIPELINE_EXTRA_ARGS: tuple[str, ...] = ("--configfile", "config/test/config.yaml")
+PIPELINE_TEST_CONFIG = "config/test/config.yaml"
+PIPELINE_EXTRA_ARGS: tuple[str, ...] = ("--configfile", PIPELINE_TEST_CONFIG)
+# The chunk rule and its output: the SLURM run must submit one job per chunk of the test
+# configuration (`studies.montecarlo.n_chunks`), and both runs must produce every chunk file.
+PIPELINE_CHUNK_RULE = "robustness_montecarlo_chunk"
+PIPELINE_CHUNK_OUTPUT = "results/robustness/montecarlo/chunk{k}.csv"
 # Produced files with these suffixes must be byte-identical between the local and the SLURM run
 # (figures are not compared: PDF/PNG metadata carry timestamps).
 PIPELINE_COMPARED_SUFFIXES: tuple[str, ...] = (".csv", ".json", ".txt")
@@ -291,6 +297,26 @@ def _copy_repo(dest: Path) -> None:
             shutil.copy2(src, dest / rel)
 
 
+# One line per submission in the output of snakemake-executor-plugin-slurm 2.x (pinned in
+# environment.lock): "Job 1 has been submitted with SLURM jobid 7 (log: .../slurm_logs/rule_<rule>/...".
+SUBMITTED = re.compile(
+    r"Job (\d+) has been submitted with SLURM jobid (\d+) \(log: \S*/slurm_logs/rule_(\w+)/"
+)
+STEPS_DONE = re.compile(r"^(\d+) of (\d+) steps \(100%\) done$", re.MULTILINE)
+
+
+def _submissions(output: str) -> list[tuple[str, str, str]]:
+    """(Snakemake job id, SLURM job id, rule) of every job the SLURM run submitted."""
+    return SUBMITTED.findall(output)
+
+
+def _total_steps(output: str) -> int:
+    """The job count of a finished Snakemake run ("N of N steps (100%) done")."""
+    done = STEPS_DONE.findall(output)
+    assert done, f"no 'N of N steps (100%) done' line in the output:\n{output[-3000:]}"
+    return int(done[-1][1])
+
+
 def _snapshot(root: Path) -> dict[str, tuple[int, int]]:
     """path -> (mtime_ns, size) of every file outside .snakemake/."""
     return {
@@ -306,9 +332,13 @@ def _snapshot(root: Path) -> dict[str, tuple[int, int]]:
 def test_pipeline_through_slurm(request, tmp_path):
     """The project's Monte-Carlo target(s) give the same results through SLURM as locally.
 
-    Each run works in its own copy of the repository (the installed `hybridbalance` package is
-    shared) with PIPELINE_FORCERUN forced, so committed outputs do not hide the run. Files the run
-    produced with a suffix in PIPELINE_COMPARED_SUFFIXES must be byte-identical.
+    Each run works in its own copy of the repository (`git ls-files -co --exclude-standard`:
+    tracked and untracked files, not ignored ones) with PIPELINE_FORCERUN forced, so committed
+    outputs do not hide the run. The `hybridbalance` code imported is that of the interpreter's
+    installation (under /tmp/venv0 the editable install of the working tree, in CI the clone's
+    .venv). Files the run produced with a suffix in PIPELINE_COMPARED_SUFFIXES must be
+    byte-identical, every chunk file must be among them, and the SLURM run must have submitted
+    every job of the local run to SLURM, one per chunk of the test configuration.
     """
     missing = set(PIPELINE_TARGETS) | set(PIPELINE_FORCERUN)
     missing -= _rules_in_snakefile()
@@ -318,7 +348,10 @@ def test_pipeline_through_slurm(request, tmp_path):
     slurm_cluster = request.getfixturevalue("slurm_cluster")
 
     args = [*PIPELINE_EXTRA_ARGS, "--forcerun", *PIPELINE_FORCERUN]
+    test_cfg = yaml.safe_load((REPO / PIPELINE_TEST_CONFIG).read_text())
+    n_chunks = int(test_cfg["studies"]["montecarlo"]["n_chunks"])
     produced = {}
+    outputs = {}
     for mode in ("local", "slurm"):
         workdir = tmp_path / mode
         workdir.mkdir()
@@ -329,6 +362,7 @@ def test_pipeline_through_slurm(request, tmp_path):
         result = runner(workdir, PIPELINE_TARGETS, args, timeout=PIPELINE_TIMEOUT)
         _record_timing(f"pipeline_{mode}_s", time.monotonic() - t0)
         assert result.returncode == 0, _explain(result, workdir, slurm_cluster)
+        outputs[mode] = result.stdout
         after = _snapshot(workdir)
         produced[mode] = {
             rel
@@ -338,8 +372,17 @@ def test_pipeline_through_slurm(request, tmp_path):
             and Path(rel).parts[0] != "logs"
         }
 
-    assert produced["local"], "the local run produced no compared file"
+    chunk_files = {PIPELINE_CHUNK_OUTPUT.format(k=k) for k in range(n_chunks)}
+    assert chunk_files <= produced["local"], f"chunk files missing: {chunk_files - produced['local']}"
     assert produced["slurm"] == produced["local"]
+
+    # Every job went through SLURM (none ran on the login node): one submission per job of the
+    # local run, one per chunk, and the target among them.
+    submitted = _submissions(outputs["slurm"])
+    jobs = {job for job, _, _ in submitted}
+    assert len(jobs) == _total_steps(outputs["local"]) == _total_steps(outputs["slurm"]), submitted
+    assert sum(rule == PIPELINE_CHUNK_RULE for _, _, rule in submitted) == n_chunks, submitted
+    assert set(PIPELINE_TARGETS) <= {rule for _, _, rule in submitted}, submitted
     for rel in sorted(produced["local"]):
         local = (tmp_path / "local" / rel).read_bytes()
         assert (tmp_path / "slurm" / rel).read_bytes() == local, f"{rel} differs between SLURM and local"
