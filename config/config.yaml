@@ -180,7 +180,7 @@ studies:
     check_u_max: 80.0     # N m
     check_step_deg: 10.0  # deg
   montecarlo:        # issue 8: robustness to occupant mass, friction, sensor noise, pulse
-    n_samples: 40         # -, ~2 s per sample (4 variants); 10^3-10^5 on a cluster
+    n_samples: 40         # -, ~0.65 core-s per sample (4 variants, measured); 10^3-10^5 on a cluster
     n_chunks: 2           # -, one job per chunk
     seed: 20260513        # -, SeedSequence(seed, spawn_key=(i,)) for sample i
     controllers: [lqr, smc, hybrid, hybrid_adaptive]  # hybrid_adaptive = Eq. 45 threshold
