@@ -24,12 +24,27 @@ pytestmark = [pytest.mark.pipeline, pytest.mark.slow]
 _REPORT_ITEM = re.compile(r'report\(\s*"([^"]+)",\s*caption="\.\./report/([^"]+)"', re.S)
 
 
-def _declared_items(work: Path) -> dict[str, str]:
-    """Report outputs of the included rule files -> caption file name."""
+def _declared_patterns(work: Path) -> dict[str, str]:
+    """Report outputs of the included rule files (may hold {wildcards}) -> caption file name."""
     included = re.findall(r'^include:\s*"([^"]+)"', (work / "Snakefile").read_text(), re.M)
     items = {}
     for rel in included:
         items.update(dict(_REPORT_ITEM.findall((work / rel).read_text())))
+    return items
+
+
+def _declared_items(work: Path, results: dict | None = None) -> dict[str, str]:
+    """Report items -> caption file; a pattern with wildcards stands for the results it matches
+    (each pattern must match at least one item of the report)."""
+    items = {}
+    for pattern, caption in _declared_patterns(work).items():
+        if "{" not in pattern:
+            items[pattern] = caption
+            continue
+        regex = re.compile("^" + re.sub(r"\\\{[^}]+\\\}", "[^/]+", re.escape(pattern)) + "$")
+        hits = [r for r in (results or {}) if regex.match(r)]
+        assert hits, f"no report item matches {pattern}"
+        items.update({h: caption for h in hits})
     return items
 
 
@@ -70,7 +85,7 @@ def test_report_is_self_contained(report):
 
 def test_every_figure_is_embedded_byte_for_byte(report):
     work, _, results = report
-    declared = _declared_items(work)
+    declared = _declared_items(work, results)
     assert set(results) == set(declared), (sorted(set(declared) - set(results)), sorted(set(results) - set(declared)))
     figures = sorted(p.relative_to(work).as_posix() for p in (work / "paper_figures").glob("*.p[dn][fg]"))
     pngs = [f for f in figures if f.endswith(".png")]
@@ -86,10 +101,20 @@ def test_every_figure_is_embedded_byte_for_byte(report):
 
 def test_every_item_has_its_caption(report):
     work, _, results = report
-    for rel, caption_file in _declared_items(work).items():
-        want = _rst_text((work / "workflow/report" / caption_file).read_text())
+    for rel, caption_file in _declared_items(work, results).items():
+        rst = (work / "workflow/report" / caption_file).read_text()
+        got = _html_text(results[rel]["caption"])
+        if "{{" in rst:  # a Jinja template (one caption for every rendered table)
+            assert "{{" not in " ".join(got), f"{rel}: caption template not rendered"
+            # the template's text must read the same with each {{ ... }} filled by some words
+            parts = [" ".join(_rst_text(p)) for p in re.split(r"\{\{[^}]*\}\}", rst)]
+            assert sum(len(p.split()) for p in parts) >= 10, caption_file
+            pattern = r".+?".join(re.escape(p) for p in parts)
+            assert re.fullmatch(r"\s*" + pattern.replace(r"\ ", r"\s+") + r"\s*", " ".join(got)), (rel, caption_file)
+            continue
+        want = _rst_text(rst)
         assert len(want) >= 10, caption_file
-        assert _html_text(results[rel]["caption"]) == want, (rel, caption_file)
+        assert got == want, (rel, caption_file)
 
 
 @pytest.mark.parametrize("item, phrase", [
@@ -98,6 +123,8 @@ def test_every_item_has_its_caption(report):
     ("paper_figures/fig6_prototype.png", "simulated prototype twin"),
     ("paper_figures/fig3_linearisation_error.pdf", "Mismatch of the pitch angular acceleration"),
     ("paper_figures/reproduction.md", "One entry per claim of the paper"),
+    ("paper_figures/table5_large_angle.md", "Table 5. Large-initial-angle comparison of hybrid, LQR and NMPC."),
+    ("paper_figures/table5_large_angle.md", "results/tables/table5_large_angle.csv rendered for the paper"),
 ])
 def test_caption_phrases(report, item, phrase):
     _, _, results = report

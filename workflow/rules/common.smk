@@ -219,8 +219,14 @@ def reaction_torque_config(controller):
 
 
 def reaction_torque_runs(which, ext):
-    runs = large_angle_runs(ext) if which == "large_angle" else recoverability_runs(ext)
-    return [r.replace("/initial_angle/", "/reaction_torque/") for r in runs]
+    """The initial-angle cases of Table 5 (which = 'large_angle') or Table 7, model variant."""
+    if which == "large_angle":
+        s = STUDIES["large_angle"]
+        cases = [(c, a) for a in s["initial_angles_deg"] for c in s["controllers"]]
+    else:
+        s = STUDIES["smc_benchmark"]
+        cases = [(c, a) for c in s["controllers"] for a in s["initial_angles_deg"]]
+    return [f"results/runs/reaction_torque/{c}_{fmt_num(a)}deg.{ext}" for c, a in cases]
 
 
 def disturbance_runs(kind, ext):

@@ -7,7 +7,12 @@ rule render_table:
         table="results/tables/{table}.csv",
         code=code("tables/paper.py", "tables/render.py"),
     output:
-        md="paper_figures/{table}.md",
+        md=report(
+            "paper_figures/{table}.md",
+            caption="../report/rendered_table.rst",
+            category="Tables",
+            labels={"table": "{table}"},
+        ),
         tex="paper_figures/{table}.tex",
     log:
         "logs/render_table/{table}.log",
