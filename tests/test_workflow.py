@@ -68,7 +68,11 @@ def test_run(tmp_path_factory):
 def test_every_artifact_exists_and_tables_have_no_nan(test_run):
     r = _run([SNAKEMAKE, "-n", "--configfile", "config/test/config.yaml", "--summary"], cwd=test_run)
     assert r.returncode == 0
-    rows = [line.split("\t") for line in r.stdout.splitlines()[1:] if line.strip()]
+    # the summary is the tab-separated table after its "output_file" header; Snakemake's progress
+    # lines ("Building DAG of jobs...") may come before it on stdout when no terminal is attached
+    lines = r.stdout.splitlines()
+    header = next(i for i, line in enumerate(lines) if line.startswith("output_file"))
+    rows = [line.split("\t") for line in lines[header + 1:] if line.strip()]
     assert rows, r.stdout
     missing = [row[0] for row in rows if not (test_run / row[0]).exists()]
     assert not missing, missing
