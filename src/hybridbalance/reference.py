@@ -32,7 +32,7 @@ from typing import Sequence
 
 import pandas as pd
 
-__all__ = ["compare_tables", "compare_tree", "update_references", "Difference", "COLUMN_TOLERANCES",
+__all__ = ["compare_tables", "compare_tree", "update_references", "finite_float", "Difference", "COLUMN_TOLERANCES",
            "DEFAULT_ABS_TOL", "TIMING_FILES", "REFERENCE_SOURCES"]
 
 DEFAULT_ABS_TOL = 1e-6
@@ -82,7 +82,8 @@ def _tolerance(column: str) -> float:
     return best[1] if best else DEFAULT_ABS_TOL
 
 
-def _as_float(v) -> float | None:
+def finite_float(v) -> float | None:
+    """``v`` as a finite float, or ``None`` for text ('not settled', 'failed') and non-finite values."""
     try:
         f = float(v)
     except (TypeError, ValueError):
@@ -111,7 +112,7 @@ def compare_tables(ours: Path, ref: Path, name: str | None = None) -> list[Diffe
             continue
         tol = _tolerance(col)
         for i, (x, y) in enumerate(zip(a[col], b[col])):
-            fx, fy = _as_float(x), _as_float(y)
+            fx, fy = finite_float(x), finite_float(y)
             if fx is not None and fy is not None:
                 if abs(fx - fy) > tol:
                     diffs.append(Difference(name, i, col, x, y, f"differs by {abs(fx - fy):.3g} > {tol:g}"))

@@ -26,6 +26,8 @@ from typing import Any, Callable, Mapping
 import numpy as np
 import pandas as pd
 
+from hybridbalance.reference import finite_float
+
 __all__ = ["Claim", "evaluate_claims", "write_report", "CLAIM_COLUMNS"]
 
 CLAIM_COLUMNS = ["claim_id", "source", "statement", "paper_value", "our_value", "verdict", "reason", "wall_clock"]
@@ -74,12 +76,7 @@ class _Inputs:
         return node
 
 
-def _num(v) -> float | None:
-    try:
-        f = float(v)
-    except (TypeError, ValueError):
-        return None
-    return f if math.isfinite(f) else None
+_num = finite_float  # table cells: a number, or None for text such as 'not settled'
 
 
 def _fmt(v, digits: int = 4) -> str:
