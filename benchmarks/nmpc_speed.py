@@ -1,23 +1,33 @@
 """NMPC solve-time benchmark (issue 3): closed-loop recovery from 45 and 35 deg on the ODE plant.
 
 Every configuration solves the *same* NLP (Eqs. 38-40, Hermite-Simpson, paper weights,
-default horizon and sample time) in the same process, one after the other. The
-baseline is plain IPOPT with CasADi's defaults: MX graph not expanded, no warm start
-(CasADi's zero initial guess), IPOPT's default tolerances with MUMPS. Candidates:
-``expand``, primal-dual warm start, JIT-compiled C (gcc -O2), tuned IPOPT, SQP
-(``sqpmethod``) with the QP solvers CasADi ships, the structure-exploiting solvers
-(fatrop; SQP with hpipm) and real-time iteration (one SQP iteration per sample).
+default horizon and sample time) in the same process. The baseline is plain IPOPT with
+CasADi's defaults: MX graph not expanded, no warm start (CasADi's zero initial guess),
+IPOPT's default tolerance (1e-8) and iteration limit with MUMPS. Candidates: ``expand``,
+primal-dual warm start, JIT-compiled C (gcc -O2), tuned IPOPT, SQP (``sqpmethod``) with
+the QP solvers CasADi ships, the structure-exploiting solvers (fatrop; SQP with hpipm)
+and real-time iteration (one full SQP step per sample).
+
+The machine is noisy, so each closed loop is run ``--repeats`` times (default 3),
+interleaved across configurations (baseline, c1, c2, ..., baseline, c1, ...) so that a
+slow spell hits all alike; solve times are pooled per configuration. Builds (and JIT
+compilation) happen once per process and are reported as ``build_s``.
 
 Prints one JSON object per configuration and initial angle::
 
-    solver, config, theta0_deg, horizon, median_ms, p99_ms, max_ms (wall time per
-    make_step, i.e. per solve incl. warm-start bookkeeping), iterations (total),
-    failures, real_time_factor (simulated s / wall s of the closed loop),
-    max_state_diff_vs_baseline (inf-norm over all states and samples), max_theta_diff_rad
+    config, solver, qpsol, theta0_deg, horizon, repeats, solves, median_ms, p99_ms, max_ms
+    (wall time per make_step, i.e. per solve incl. warm-start bookkeeping), iterations
+    (one run), failures, real_time_factor (simulated s / wall s of the closed loop),
+    build_s, pipeline_default (equal to NMPCSettings()), max_state_diff_vs_baseline
+    (inf-norm over all states and samples), max_theta_diff_rad, speedup_median
+    (baseline median / median), speedup_range_over_repeats (per-repeat ratios)
 
-A configuration that cannot be built prints ``{"config": ..., "error": ...}``.
+then one ``{"summary": true, ...}`` object per angle: the fastest configuration and the
+fastest one within ``--accuracy`` rad of the baseline, each with the three targets of
+the issue (``target_10x``, ``target_max_below_sample``, ``target_accuracy``). A
+configuration that cannot be built prints ``{"config": ..., "error": ...}``.
 
-Usage: ``python benchmarks/nmpc_speed.py [--quick] [--duration S] [--sample-time S] [--u-max NM]``.
+Usage: ``python benchmarks/nmpc_speed.py [--quick] [--repeats R] [--duration S] [--only NAME ...]``.
 """
 
 from __future__ import annotations
@@ -42,23 +52,31 @@ BASELINE = "ipopt_casadi_defaults"
 
 
 def configurations() -> dict[str, dict]:
-    """Name -> NMPCSettings overrides. The first entry is the baseline."""
+    """Name -> NMPCSettings overrides. The first entry is the baseline.
+
+    The baseline spells out IPOPT's own defaults (``tol`` 1e-8, ``max_iter`` 3000) so it
+    does not inherit the controller's settings; output is silenced (``print_level`` 0).
+    """
     fast_ipopt = {"ipopt": {"mu_strategy": "adaptive", "acceptable_tol": 1e-6}}
+    sqp = dict(solver="sqpmethod", qpsol="qrqp", expand=True, warm_start=True)
+    rti = dict(solver="rti", qpsol="qrqp", expand=True, warm_start=True)
     return {
-        BASELINE: dict(solver="ipopt", expand=False, warm_start=False, initial_guess="zeros"),
-        "ipopt_expand": dict(solver="ipopt", expand=True, warm_start=False, initial_guess="zeros"),
-        "ipopt_expand_warm": dict(solver="ipopt", expand=True, warm_start=True),
-        "ipopt_expand_warm_jit": dict(solver="ipopt", expand=True, warm_start=True, jit=True),
-        "ipopt_tuned_jit": dict(solver="ipopt", expand=True, warm_start=True, jit=True, solver_options=fast_ipopt),
-        "sqp_qrqp_warm": dict(solver="sqpmethod", qpsol="qrqp", expand=True, warm_start=True),
-        "sqp_qrqp_warm_jit": dict(solver="sqpmethod", qpsol="qrqp", expand=True, warm_start=True, jit=True),
-        "sqp_qpoases_warm": dict(solver="sqpmethod", qpsol="qpoases", expand=True, warm_start=True,
-                                 solver_options={"qpsol_options": {"sparse": True}}),
+        BASELINE: dict(solver="ipopt", expand=False, warm_start=False, initial_guess="zeros", tol=1e-8, max_iter=3000),
+        "ipopt_expand": dict(solver="ipopt", expand=True, warm_start=False, initial_guess="zeros", tol=1e-8),
+        "ipopt_expand_warm": dict(solver="ipopt", expand=True, warm_start=True, tol=1e-8),
+        "ipopt_expand_warm_jit": dict(solver="ipopt", expand=True, warm_start=True, jit=True, tol=1e-8),
+        "ipopt_tuned_jit": dict(solver="ipopt", expand=True, warm_start=True, jit=True, tol=1e-8, solver_options=fast_ipopt),
+        "sqp_qrqp_warm_tol8": dict(sqp, tol=1e-8),
+        "sqp_qrqp_warm_tol6": dict(sqp, tol=1e-6),
+        "sqp_qrqp_warm_tol6_jit": dict(sqp, tol=1e-6, jit=True),
+        "sqp_qpoases_warm": dict(sqp, qpsol="qpoases", tol=1e-6, solver_options={"qpsol_options": {"sparse": True}}),
         # OSQP is left out: the exact-Hessian QPs are indefinite, OSQP rejects them
         # ("KKT matrix is not quasidefinite"), ~100 failures per run and a 0.3 rad deviation.
-        "sqp_hpipm": dict(solver="sqpmethod", qpsol="hpipm", expand=True, warm_start=True),
-        "fatrop": dict(solver="fatrop", expand=True, warm_start=True),
-        "rti_qrqp_jit": dict(solver="rti", qpsol="qrqp", expand=True, warm_start=True, jit=True),
+        "sqp_hpipm": dict(sqp, qpsol="hpipm", tol=1e-6),
+        "fatrop": dict(solver="fatrop", expand=True, warm_start=True, tol=1e-8),
+        # real-time iteration: one full SQP step per sample (no line search, see NMPCSettings)
+        "rti_qrqp": dict(rti),
+        "rti_qrqp_jit": dict(rti, jit=True),
     }
 
 
@@ -77,52 +95,106 @@ def _quiet_stdout():
 
 
 def run(name, overrides, theta0_deg, duration, sample_time, u_max, params):
+    """One closed loop; returns (per-solve times in ms, trajectory, statistics, build s, rtf)."""
     settings = replace(NMPCSettings(), **overrides)
     with _quiet_stdout():
         t0 = time.perf_counter()
-        ctrl = NMPCController(params, u_max, sample_time, settings)
+        ctrl = NMPCController(params, u_max, sample_time, settings)  # JIT/builds cached per process
         build_s = time.perf_counter() - t0
         rec = simulate(ctrl, ODEPlant(params), [0.0, math.radians(theta0_deg), 0.0, 0.0], duration, sample_time)
-    st = ctrl.statistics()
-    times = np.asarray(ctrl._solve_times) * 1e3
-    row = {
-        "config": name, "solver": settings.solver, "qpsol": settings.qpsol if settings.solver in ("sqpmethod", "rti") else None,
-        "theta0_deg": theta0_deg, "horizon": settings.horizon, "sample_time_s": sample_time,
-        "median_ms": float(np.median(times)), "p99_ms": float(np.percentile(times, 99)), "max_ms": float(times.max()),
-        "iterations": st["iterations_total"], "failures": st["failures"], "outcome": rec.outcome,
-        "real_time_factor": (rec.t[-1] - rec.t[0]) / rec.statistics["wall_time_s"], "build_s": build_s,
-    }
-    return row, rec.x
+    rtf = (rec.t[-1] - rec.t[0]) / rec.statistics["wall_time_s"]
+    return np.asarray(ctrl._solve_times) * 1e3, rec, ctrl.statistics(), build_s, rtf, settings
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="1.5 s runs, 45 deg only")
+    ap.add_argument("--quick", action="store_true", help="1.5 s runs, 45 deg only, one repeat")
     ap.add_argument("--duration", type=float, default=None, help="simulated seconds per run (default 4)")
+    ap.add_argument("--repeats", type=int, default=None, help="closed loops per configuration, interleaved (default 3)")
     ap.add_argument("--sample-time", type=float, default=0.02, help="control period (s)")
     ap.add_argument("--u-max", type=float, default=80.0, help="torque bound per wheel (N m)")
+    ap.add_argument("--accuracy", type=float, default=1e-3, help="accuracy target on theta vs baseline (rad)")
     ap.add_argument("--only", nargs="*", default=None, help="subset of configuration names (baseline always runs)")
     a = ap.parse_args(argv)
     duration = a.duration or (1.5 if a.quick else 4.0)
+    repeats = a.repeats or (1 if a.quick else 3)
     angles = (45.0,) if a.quick else (45.0, 35.0)
     params = Parameters()
     configs = configurations()
     names = list(configs) if not a.only else [BASELINE] + [n for n in a.only if n != BASELINE]
+    unknown = [n for n in names if n not in configs]
+    if unknown:
+        ap.error(f"unknown configuration(s) {unknown}; choose from {list(configs)}")
     for theta0 in angles:
-        ref = None
+        # repeats are interleaved (baseline, c1, c2, ..., baseline, c1, ...) so that a slow
+        # spell of the machine hits every configuration alike; times are pooled per config
+        pooled = {n: [] for n in names}
+        first: dict[str, tuple] = {}
+        rtfs = {n: [] for n in names}
+        rep_medians = {n: [] for n in names}
+        for _ in range(repeats):
+            for name in names:
+                if name in first and first[name] is None:
+                    continue  # did not build
+                try:
+                    times, rec, st, build_s, rtf, settings = run(name, configs[name], theta0, duration, a.sample_time, a.u_max, params)
+                except Exception as exc:  # a configuration that does not build is a result too
+                    print(json.dumps({"config": name, "theta0_deg": theta0, "error": f"{type(exc).__name__}: {str(exc).splitlines()[-1][:300]}"}), flush=True)
+                    first[name] = None
+                    continue
+                pooled[name].extend(times.tolist())
+                rtfs[name].append(rtf)
+                rep_medians[name].append(float(np.median(times)))
+                if name not in first:
+                    first[name] = (rec, st, build_s, settings)
+        ref = first[BASELINE][0].x if first.get(BASELINE) else None
+        rows = []
         for name in names:
-            try:
-                row, x = run(name, configs[name], theta0, duration, a.sample_time, a.u_max, params)
-            except Exception as exc:  # a configuration that does not build is a result too
-                print(json.dumps({"config": name, "theta0_deg": theta0, "error": f"{type(exc).__name__}: {str(exc).splitlines()[-1][:300]}"}), flush=True)
+            if not first.get(name):
                 continue
-            if ref is None:
-                ref = x
-            n = min(len(ref), len(x))
-            row["max_state_diff_vs_baseline"] = float(np.max(np.abs(x[:n] - ref[:n])))
-            row["max_theta_diff_rad"] = float(np.max(np.abs(x[:n, 1] - ref[:n, 1])))
+            rec, st, build_s, settings = first[name]
+            times = np.asarray(pooled[name])
+            row = {
+                "config": name, "solver": settings.solver,
+                "qpsol": settings.qpsol if settings.solver in ("sqpmethod", "rti") else None,
+                "theta0_deg": theta0, "horizon": settings.horizon, "sample_time_s": a.sample_time,
+                "repeats": len(rep_medians[name]), "solves": int(times.size),
+                "median_ms": float(np.median(times)), "p99_ms": float(np.percentile(times, 99)), "max_ms": float(times.max()),
+                "iterations": st["iterations_total"], "failures": st["failures"], "outcome": rec.outcome,
+                "real_time_factor": float(np.median(rtfs[name])), "build_s": build_s,
+                "pipeline_default": settings == NMPCSettings(),
+            }
+            if ref is not None:
+                n = min(len(ref), len(rec.x))
+                row["max_state_diff_vs_baseline"] = float(np.max(np.abs(rec.x[:n] - ref[:n])))
+                row["max_theta_diff_rad"] = float(np.max(np.abs(rec.x[:n, 1] - ref[:n, 1])))
+                base = rep_medians[BASELINE]
+                ratios = [b / c for b, c in zip(base, rep_medians[name])]
+                row["speedup_median"] = float(np.median(pooled[BASELINE]) / row["median_ms"])
+                row["speedup_range_over_repeats"] = [float(min(ratios)), float(max(ratios))]
+            rows.append(row)
             print(json.dumps(row), flush=True)
+        print(json.dumps(_summary(rows, theta0, a.sample_time * 1e3, a.accuracy)), flush=True)
     return 0
+
+
+def _summary(rows, theta0, sample_ms, accuracy):
+    """The issue's three targets for the fastest configuration and the fastest accurate one."""
+    cands = [r for r in rows if r["config"] != BASELINE and "speedup_median" in r and r["failures"] == 0]
+    out = {"summary": True, "theta0_deg": theta0}
+    for key, pool in (("fastest", cands), ("fastest_accurate", [r for r in cands if r["max_theta_diff_rad"] <= accuracy])):
+        if not pool:
+            out[key] = None
+            continue
+        r = min(pool, key=lambda r: r["median_ms"])
+        out[key] = {
+            "config": r["config"], "median_ms": r["median_ms"], "speedup_median": r["speedup_median"],
+            "speedup_range_over_repeats": r["speedup_range_over_repeats"], "max_ms": r["max_ms"],
+            "max_theta_diff_rad": r["max_theta_diff_rad"],
+            "target_10x": r["speedup_median"] >= 10.0, "target_max_below_sample": r["max_ms"] < sample_ms,
+            "target_accuracy": r["max_theta_diff_rad"] <= accuracy,
+        }
+    return out
 
 
 if __name__ == "__main__":

@@ -66,6 +66,9 @@ nmpc:                # Sect. 3.3, Eqs. 38-40 (every key: hybridbalance.controlle
   # states beyond the recoverable region took up to 67 s per solve (see NMPCSettings.max_iter).
   max_iter: 30
   qp_max_iter: 100
+  # Convergence tolerance (SQP tol_pr/tol_du): 1e-6 leaves the closed loop unchanged (4e-9 rad from the
+  # IPOPT baseline, as with 1e-8) and saves ~8 % of the SQP iterations (benchmarks/nmpc_speed.py).
+  tol: 1.0e-6
   fallback: shifted_plan           # a failed solve applies the shifted previous plan, else saturated LQR
 
 smc:                 # Sect. 4.3.2 benchmark; tuned over 15-35 deg by hybridbalance.studies.smc_tuning

@@ -67,6 +67,7 @@ def test_single_solve_is_a_consistent_hermite_simpson_plan(solver):
     assert np.allclose(X[0], x0(30))  # initial-state constraint
     assert np.all(np.abs(U) <= UMAX + 1e-8)  # Eq. 40 bounds
     assert u == pytest.approx(U[0])  # receding horizon: the first input is applied
+    assert U[20] == U[19]  # horizon closure: the input is held over the last interval
     # the leaning body is caught by driving the wheels under it (forward torque)
     assert u > 0
     # the plan obeys the implicit Hermite-Simpson step solved independently of CasADi
@@ -74,6 +75,23 @@ def test_single_solve_is_a_consistent_hermite_simpson_plan(solver):
     for k in range(20):
         xn = hermite_simpson_step(f, X[k], U[k], U[k + 1], DT)
         assert np.allclose(xn, X[k + 1], atol=1e-7)
+
+
+def test_warm_start_shift_moves_every_stage_one_sample_forward():
+    c = NMPCController(P, UMAX, DT, FAST)
+    c.make_step(0.0, x0(30))
+    X, U = c.predicted_plan()
+    pr = c.problem
+    x_meas = np.array([0.01, 0.4, -0.2, 0.3])
+    w = np.asarray(pr.shift_w(c._w, x_meas)).ravel()
+    Xs = np.array([w[idx] for idx in pr.x_index])
+    Us = w[pr.u_index]
+    assert np.array_equal(Xs[0], x_meas)
+    assert np.array_equal(Xs[1:-1], X[2:]) and np.array_equal(Xs[-1], X[-1])  # last stage repeated
+    assert np.array_equal(Us[:-1], U[1:-1]) and Us[-1] == U[-2]
+    lam_g = np.asarray(c._lam_g).ravel()
+    lg = np.asarray(pr.shift_lam_g(c._lam_g)).ravel()
+    assert np.array_equal(lg[:4], lam_g[:4]) and np.array_equal(lg[4:-4], lam_g[8:]) and np.array_equal(lg[-4:], lam_g[-4:])
 
 
 def test_ipopt_and_sqp_agree_on_the_optimum():
@@ -156,7 +174,7 @@ def test_exception_inside_casadi_is_an_outcome(monkeypatch):
     c = NMPCController(P, UMAX, DT, FAST)
 
     class Boom:
-        def __call__(self, **kw):
+        def call(self, args):
             raise RuntimeError("solver crashed")
 
         def stats(self):

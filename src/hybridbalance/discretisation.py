@@ -35,13 +35,18 @@ def hermite_simpson_midpoint(x, x_next, f_k, f_next, dt):
     return 0.5 * (x + x_next) + (dt / 8.0) * (f_k - f_next)
 
 
-def hermite_simpson_residual(f: RHS, x, u, u_next, x_next, dt):
+def hermite_simpson_residual(f: RHS, x, u, u_next, x_next, dt, *, f_k=None, f_next=None):
     """Defect of the Hermite-Simpson collocation constraint (zero on a valid step).
 
     Works with NumPy arrays and CasADi symbols alike (only arithmetic and ``f``).
+    ``f_k = f(x, u)`` and ``f_next = f(x_next, u_next)`` may be passed in when the caller
+    has them already: a transcription evaluates ``f`` once per node and shares it between
+    the two intervals that meet there (the same defect, a third fewer ``f`` evaluations).
     """
-    f_k = f(x, u)
-    f_next = f(x_next, u_next)
+    if f_k is None:
+        f_k = f(x, u)
+    if f_next is None:
+        f_next = f(x_next, u_next)
     u_mid = 0.5 * (u + u_next)
     x_mid = hermite_simpson_midpoint(x, x_next, f_k, f_next, dt)
     return x_next - x - (dt / 6.0) * (f_k + 4.0 * f(x_mid, u_mid) + f_next)

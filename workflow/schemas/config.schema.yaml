@@ -133,7 +133,7 @@ properties:
       initial_guess: {type: string, enum: [lqr_rollout, zeros], description: "Guess of a cold start (-).", default: lqr_rollout}
       max_iter: {type: integer, description: "Iteration limit of the NLP solver per solve (-); bounds the work per sample (a hit is a counted failure with fallback).", default: 30, minimum: 1, maximum: 10000}
       qp_max_iter: {type: integer, description: "Iteration limit of the qrqp QP solver inside each SQP iteration (-).", default: 100, minimum: 1, maximum: 100000}
-      tol: {type: number, description: "Solver tolerance (-).", default: 1.0e-8, exclusiveMinimum: 0, maximum: 1}
+      tol: {type: number, description: "Convergence tolerance of the NLP solver (-): IPOPT tol, SQP tol_pr/tol_du; 1e-6 leaves the closed loop unchanged to 1e-8 rad and saves ~8 % of the SQP iterations (benchmarks/nmpc_speed.py).", default: 1.0e-6, exclusiveMinimum: 0, maximum: 1}
       linear_solver: {type: string, description: "IPOPT linear solver (-).", default: mumps}
       solver_options: {type: object, additionalProperties: true, description: "Extra options passed to the CasADi solver unchanged (-): free-form, CasADi checks the names.", default: {}}
       fallback: {type: string, enum: [shifted_plan, lqr], description: "Input applied when a solve fails (-).", default: shifted_plan}

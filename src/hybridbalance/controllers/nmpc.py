@@ -111,8 +111,12 @@ class NMPCSettings:
     """Iteration limit of the QP solver inside each SQP iteration (qrqp ``max_iter``, CasADi's
     default 1000); bounds the same pathological solves (measured: max solve 0.96 s instead of 6 s
     at 66 deg, 120 N m, with identical results where the solves converge)."""
-    tol: float = 1e-8
-    """Convergence tolerance of the NLP solver (IPOPT ``tol``; SQP ``tol_pr``/``tol_du``)."""
+    tol: float = 1e-6
+    """Convergence tolerance of the NLP solver (IPOPT ``tol``; SQP ``tol_pr``/``tol_du``, absolute
+    inf-norms of the defects and of the Lagrangian gradient, whose scale is ~1e3 here). 1e-6 instead
+    of 1e-8: SQP converges quadratically, so the iterate that passes 1e-6 is already far below it;
+    measured in ``benchmarks/nmpc_speed.py``: 8-9 % fewer SQP iterations, closed loop unchanged
+    (4.4e-9 rad from the IPOPT baseline at 45 deg, against 4.4e-9 rad with 1e-8)."""
     linear_solver: str = "mumps"
     """IPOPT linear solver (MUMPS ships with CasADi)."""
     solver_options: Mapping[str, Any] = field(default_factory=dict)
@@ -161,28 +165,39 @@ class NMPCSettings:
 class _Transcription:
     """The NLP of Eqs. 38-40 (problem) and its solver object, built once per problem.
 
-    Decision vector, stage-wise: ``w = [x_0, u_0, x_1, u_1, ..., x_N, u_N]`` ('linear')
-    or ``[x_0, u_0, ..., x_{N-1}, u_{N-1}, x_N]`` ('zoh'); constraints
-    ``g = [x_0 - p, d_0, ..., d_{N-1}]`` with ``d_i`` the Hermite-Simpson defects and
-    ``p`` the measured state.
+    Decision vector, stage-wise: ``w = [x_0, u_0, x_1, u_1, ..., x_{N-1}, u_{N-1}, x_N]``
+    (the ``N_p`` inputs of Eqs. 38 and 40); constraints ``g = [x_0 - p, d_0, ..., d_{N-1}]``
+    with ``d_i`` the Hermite-Simpson defects and ``p`` the measured state.
+
+    Horizon closure ('linear' interpolation): the last interval needs the input at its
+    end, ``u_N``, which Eq. 38 neither weights nor Eq. 40 lists. It is held,
+    ``u_N = u_{N-1}``, rather than left as a free, unweighted variable: a free ``u_N`` has
+    zero curvature (the optimum is not isolated), which IPOPT regularises away, but
+    which makes the QPs of an SQP singular in that direction (measured: the shifted warm
+    start then pushes ``u_N`` to a bound and the first QP needs an extra active-set
+    change). The closed loop is the same to 1e-13 rad.
+
+    The dynamics ``f(x_i, u_i)`` are evaluated once per node and shared by the two
+    intervals that meet there.
     """
 
     def __init__(self, params: Parameters, u_max: float, dt: float, s: NMPCSettings, options: ModelOptions):
         import casadi as ca
 
         self.N = N = int(s.horizon)
-        self.nu_nodes = N + 1 if s.input_interpolation == "linear" else N
+        self.nu_nodes = N
+        self.linear = s.input_interpolation == "linear"
         f = casadi_dynamics(params, options)
         # MX symbols calling the SX dynamics: what a user of Opti/nlpsol typically writes;
         # ``expand`` then decides whether the graph is flattened to SX.
         X = [ca.MX.sym(f"x{i}", 4) for i in range(N + 1)]
-        U = [ca.MX.sym(f"u{i}") for i in range(self.nu_nodes)]
+        U = [ca.MX.sym(f"u{i}") for i in range(N)]
         P = ca.MX.sym("p", 4)
         w, self.x_index, self.u_index = [], [], []
         pos = 0
         for i in range(N + 1):
             w.append(X[i]); self.x_index.append(list(range(pos, pos + 4))); pos += 4
-            if i < self.nu_nodes:
+            if i < N:
                 w.append(U[i]); self.u_index.append(pos); pos += 1
         self.nw = pos
         Qd = ca.DM(list(s.Q))
@@ -193,9 +208,14 @@ class _Transcription:
             J = J + s.terminal_weight * ca.dot(Qd * X[N], X[N])
         fx = lambda x, u: f(x, u)  # noqa: E731
         g = [X[0] - P]
-        for i in range(N):
-            u_next = U[i + 1] if s.input_interpolation == "linear" else U[i]
-            g.append(hermite_simpson_residual(fx, X[i], U[i], u_next, X[i + 1], dt))
+        if self.linear:
+            Un = U + [U[N - 1]]  # node inputs with the held closure u_N = u_{N-1}
+            F = [f(X[i], Un[i]) for i in range(N + 1)]
+            for i in range(N):
+                g.append(hermite_simpson_residual(fx, X[i], Un[i], Un[i + 1], X[i + 1], dt, f_k=F[i], f_next=F[i + 1]))
+        else:  # zoh: u_i at both ends of interval i, so the end rates are not shared
+            for i in range(N):
+                g.append(hermite_simpson_residual(fx, X[i], U[i], U[i], X[i + 1], dt))
         self.ng = 4 * (N + 1)
         nlp = {"x": ca.vertcat(*w), "p": P, "f": J, "g": ca.vertcat(*g)}
         self.lbw = -np.inf * np.ones(self.nw)
@@ -208,6 +228,44 @@ class _Transcription:
         plugin, opts = self._plugin_and_options(s)
         self.solver = ca.nlpsol("nmpc", plugin, nlp, opts)
         self.plugin = plugin
+        # positional call (Function.call with a list) with the constant bounds converted
+        # once: the keyword call converts every array on every solve (measured ~0.15 ms)
+        self.bounds_dm = [ca.DM(a) for a in (self.lbw, self.ubw, self.lbg, self.ubg)]
+        names_in, names_out = self.solver.name_in(), self.solver.name_out()
+        assert names_in[:8] == ["x0", "p", "lbx", "ubx", "lbg", "ubg", "lam_x0", "lam_g0"], names_in
+        self.out_x, self.out_lam_x, self.out_lam_g = (names_out.index(n) for n in ("x", "lam_x", "lam_g"))
+
+        self._build_shifts()
+
+    def _build_shifts(self) -> None:
+        """Warm-start shifts as CasADi functions acting on the solver's own DM outputs.
+
+        ``shift_w(w, p)`` moves every stage one sample forward (the last stage repeated)
+        and puts the measured state ``p`` into ``x_0``; ``shift_lam_x``/``shift_lam_g``
+        move the multipliers alike (``g = [x_0 - p, d_0, ..]``: the initial-state block keeps
+        its place). Keeping plan and multipliers as DMs between solves avoids six
+        NumPy<->DM conversions of the whole vector per sample (~30 us each, measured).
+        """
+        import casadi as ca
+
+        perm_w = np.arange(self.nw)
+        for i in range(self.N):
+            perm_w[self.x_index[i]] = self.x_index[i + 1]
+        for i in range(self.nu_nodes - 1):
+            perm_w[self.u_index[i]] = self.u_index[i + 1]
+        perm_g = np.arange(self.ng)
+        perm_g[4:-4] = np.arange(8, self.ng)
+        self.perm_w, self.perm_g = perm_w, perm_g
+        w, lx, lg, p = ca.MX.sym("w", self.nw), ca.MX.sym("lam_x", self.nw), ca.MX.sym("lam_g", self.ng), ca.MX.sym("p", 4)
+        assert self.x_index[0] == [0, 1, 2, 3]
+        self.shift_w = ca.Function("shift_w", [w, p], [ca.vertcat(p, w[perm_w.tolist()][4:])])
+        self.shift_lam_x = ca.Function("shift_lam_x", [lx], [lx[perm_w.tolist()]])
+        self.shift_lam_g = ca.Function("shift_lam_g", [lg], [lg[perm_g.tolist()]])
+
+    def call(self, x0, p, lam_x0=0.0, lam_g0=0.0):
+        """Solve from ``x0`` for the measured state ``p``; returns CasADi's output list."""
+        lbx, ubx, lbg, ubg = self.bounds_dm
+        return self.solver.call([x0, p, lbx, ubx, lbg, ubg, lam_x0, lam_g0])
 
     def _plugin_and_options(self, s: NMPCSettings):
         opts: dict[str, Any] = {"expand": bool(s.expand), "print_time": False}
@@ -242,7 +300,9 @@ class _Transcription:
                 qo.update({"osqp": {"verbose": False}})
             opts["qpsol_options"] = qo
             if rti:
-                opts["min_iter"] = 1
+                # the real-time iteration takes the full SQP step (no line search), as in
+                # Diehl et al. (2005); measured: same closed loop, ~10 % less time per sample
+                opts.update({"min_iter": 1, "max_iter_ls": 0})
         opts = _merge(opts, dict(s.solver_options))
         return plugin, opts
 
@@ -252,6 +312,12 @@ def _merge(a: dict, b: Mapping) -> dict:
     for k, v in b.items():
         out[k] = _merge(out[k], v) if isinstance(v, Mapping) and isinstance(out.get(k), dict) else v
     return out
+
+
+def _ca():
+    import casadi
+
+    return casadi
 
 
 _CACHE: dict[tuple, _Transcription] = {}
@@ -300,15 +366,15 @@ class NMPCController:
         self.problem = _transcription(params, self.u_max, self.sample_time, self.settings, options)
         self.K = lqr_gain(params, self.settings.fallback_lqr, options)
         self._f_np = lambda x, u: dynamics(x, u, params, 0.0, options)  # noqa: E731
-        self._shift_w, self._shift_g = self._shift_permutations()
         self.reset()
 
     # ------------------------------------------------------------------ life cycle
     def reset(self) -> None:
         """Forget the plan and all counters (start of a new run)."""
-        self._w = None  # last primal solution
-        self._lam_g = None
+        self._w = None  # last primal solution (casadi.DM, as returned by the solver)
+        self._lam_g = None  # its multipliers (DM)
         self._lam_x = None
+        self._u_next: float | None = None  # its second input, the shifted-plan fallback
         self._t_last: float | None = None
         self._plan_ok = False  # last stored plan came from a successful solve
         self._solve_times: list[float] = []
@@ -336,19 +402,6 @@ class NMPCController:
                 x = w[pr.x_index[i]]  # keep the guess bounded if the rollout diverges
         return w
 
-    def _shift_permutations(self) -> tuple[np.ndarray, np.ndarray]:
-        """Index arrays that shift ``w`` and ``g`` by one stage (last stage repeated)."""
-        pr = self.problem
-        perm_w = np.arange(pr.nw)
-        for i in range(pr.N):
-            perm_w[pr.x_index[i]] = pr.x_index[i + 1]
-        for i in range(pr.nu_nodes - 1):
-            perm_w[pr.u_index[i]] = pr.u_index[i + 1]
-        # g = [x_0 - p, d_0, ..., d_{N-1}]: the initial-state block keeps its place
-        perm_g = np.arange(pr.ng)
-        perm_g[4:-4] = np.arange(8, pr.ng)
-        return perm_w, perm_g
-
     def _is_fresh(self, t: float) -> bool:
         return self._t_last is not None and abs((t - self._t_last) - self.sample_time) <= 1e-6 * max(1.0, self.sample_time)
 
@@ -358,36 +411,30 @@ class NMPCController:
         pr = self.problem
         s = self.settings
         x = np.asarray(x, float).reshape(4)
+        x_dm = _ca().DM(x)  # converted once, used by the shift and the solve
         fresh = self._is_fresh(t) and self._w is not None
-        args: dict[str, Any] = {"p": x, "lbx": pr.lbw, "ubx": pr.ubw, "lbg": pr.lbg, "ubg": pr.ubg}
+        lam_x0 = lam_g0 = 0.0
         if fresh and s.warm_start:
-            w0 = self._w[self._shift_w]
-            w0[pr.x_index[0]] = x
-            args["x0"] = w0
+            w0 = pr.shift_w(self._w, x_dm)
             if s.warm_start_dual and self._lam_g is not None:
-                args["lam_g0"] = self._lam_g[self._shift_g]
-                args["lam_x0"] = self._lam_x[self._shift_w]
+                lam_g0 = pr.shift_lam_g(self._lam_g)
+                lam_x0 = pr.shift_lam_x(self._lam_x)
         else:
             if not fresh:
                 self._counts["cold_starts"] += 1
-            if s.initial_guess == "zeros":
-                args["x0"] = np.zeros(pr.nw)
-            else:
-                args["x0"] = self._rollout_guess(x)
+            w0 = np.zeros(pr.nw) if s.initial_guess == "zeros" else self._rollout_guess(x)
         # the previous plan's next input, available only if that plan is fresh and converged
-        plan_u = None
-        if fresh and self._plan_ok and pr.nu_nodes > 1:
-            plan_u = float(self._w[pr.u_index[1]])
+        plan_u = self._u_next if (fresh and self._plan_ok) else None
 
         status, iters, ok = "exception", 0, False
         self._counts["solve_count"] += 1
         try:
-            sol = pr.solver(**args)
+            sol = pr.call(w0, x_dm, lam_x0, lam_g0)
             st = pr.solver.stats()
             status = str(st.get("return_status", "unknown"))
             iters = int(st.get("iter_count", 0))
-            w = np.asarray(sol["x"], float).ravel()
-            finite = bool(np.all(np.isfinite(w)))
+            w = sol[pr.out_x]
+            finite = bool(w.is_regular())
             if s.solver == "rti":
                 # one SQP iteration is the method, not a failure: accept any finite iterate
                 ok = finite and status in ("Maximum_Iterations_Exceeded", "Solve_Succeeded", "Search_Direction_Becomes_Too_Small")
@@ -406,8 +453,9 @@ class NMPCController:
         if ok:
             u = saturate(float(w[pr.u_index[0]]), self.u_max)
             self._w = w
-            self._lam_g = np.asarray(sol["lam_g"], float).ravel()
-            self._lam_x = np.asarray(sol["lam_x"], float).ravel()
+            self._lam_g = sol[pr.out_lam_g]
+            self._lam_x = sol[pr.out_lam_x]
+            self._u_next = float(w[pr.u_index[1]]) if pr.nu_nodes > 1 else None
             self._plan_ok = True
         else:
             self._counts["failures"] += 1
@@ -417,7 +465,8 @@ class NMPCController:
                 u = saturate(plan_u, self.u_max)
                 self._counts["fallback_plan"] += 1
                 # keep shifting the last good plan so a second failure uses its next input
-                self._w = self._w[self._shift_w]
+                self._w = pr.shift_w(self._w, x_dm)
+                self._u_next = float(self._w[pr.u_index[1]])
                 self._lam_g = None
                 self._plan_ok = True
             else:
@@ -431,11 +480,19 @@ class NMPCController:
         return u, StepInfo(mode="nmpc", solve_time=dt_wall, iterations=iters, status=status, fallback=fallback)
 
     def predicted_plan(self) -> tuple[np.ndarray, np.ndarray] | None:
-        """Last stored plan as ``(X (N+1, 4), U)``, or None."""
+        """Last stored plan as ``(X (N+1, 4), U)``, or None.
+
+        ``U`` holds the input at every node the prediction uses: ``N+1`` values for
+        'linear' (the last one the held ``u_N = u_{N-1}``), ``N`` for 'zoh'.
+        """
         if self._w is None:
             return None
         pr = self.problem
-        return (np.array([self._w[idx] for idx in pr.x_index]), self._w[pr.u_index].copy())
+        w = self._w.full().ravel()
+        U = w[pr.u_index]
+        if pr.linear:  # node inputs including the held closure u_N = u_{N-1}
+            U = np.append(U, U[-1])
+        return (np.array([w[idx] for idx in pr.x_index]), U)
 
     def statistics(self) -> dict[str, Any]:
         st = np.asarray(self._solve_times, float)
