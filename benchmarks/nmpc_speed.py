@@ -139,7 +139,7 @@ def main(argv=None) -> int:
                 try:
                     times, rec, st, build_s, rtf, settings = run(name, configs[name], theta0, duration, a.sample_time, a.u_max, params)
                 except Exception as exc:  # a configuration that does not build is a result too
-                    print(json.dumps({"config": name, "theta0_deg": theta0, "error": f"{type(exc).__name__}: {str(exc).splitlines()[-1][:300]}"}), flush=True)
+                    print(json.dumps({"config": name, "theta0_deg": theta0, "error": _reason(exc)}), flush=True)
                     first[name] = None
                     continue
                 pooled[name].extend(times.tolist())
@@ -176,6 +176,14 @@ def main(argv=None) -> int:
             print(json.dumps(row), flush=True)
         print(json.dumps(_summary(rows, theta0, a.sample_time * 1e3, a.accuracy)), flush=True)
     return 0
+
+
+def _reason(exc: Exception) -> str:
+    """The informative line of a CasADi error (its failed assertion), shortened."""
+    lines = [ln.strip() for ln in str(exc).splitlines() if ln.strip()]
+    pick = next((i for i, ln in enumerate(lines) if "Assertion" in ln), None)
+    text = " ".join(lines[pick:pick + 2]) if pick is not None else (lines[-1] if lines else "")
+    return f"{type(exc).__name__}: {text[:300]}"
 
 
 def _summary(rows, theta0, sample_ms, accuracy):

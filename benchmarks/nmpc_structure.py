@@ -1,0 +1,197 @@
+"""Structure-exploiting solvers on a lifted Hermite-Simpson NLP (issue 3, companion of nmpc_speed.py).
+
+fatrop and HPIPM (CasADi's interfaces) need the OCP form: variables ordered stage by
+stage, and gap-closing rows ``x_{k+1} - A x_k - B u_k`` whose ``x_{k+1}`` block is the
+identity, with every other constraint local to one stage. The Hermite-Simpson defect of
+the controller's NLP couples ``x_k`` and ``x_{k+1}`` *implicitly*, so both solvers
+reject it (``nmpc_speed.py`` prints their errors). This script builds the equivalent
+lifted NLP that they accept:
+
+* stage state ``s_k = (x_k, u_k)`` (5), stage control ``v_k = (x_{k+1}, u_{k+1})`` (5);
+* gap-closing ``s_{k+1} = v_k`` (linear, identity), the defect ``d_k(s_k, v_k) = 0`` and
+  (stage 0) ``x_0 = p`` as path constraints, ``|u_k| <= u_max`` on the states;
+* the same cost (Eq. 38) and the same held closure ``u_N = u_{N-1}`` (a path row of
+  stage ``N-1``: ``v_{N-1}``'s input equals ``s_{N-1}``'s).
+
+It has the same optimum as the controller's compact NLP (twice the variables), and is
+solved here by fatrop (manual structure), SQP + HPIPM, and SQP + qrqp for reference,
+each in a closed loop from 45 deg on the ODE plant, next to the controller's own default
+(compact NLP, SQP + qrqp). Prints one JSON object per configuration (median/max ms per
+solve, iterations, failures, max pitch difference to the controller's default).
+
+Usage: ``python benchmarks/nmpc_structure.py [--theta0 DEG] [--duration S]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+
+import numpy as np
+
+from hybridbalance.controllers.base import StepInfo, saturate
+from hybridbalance.controllers.lqr import lqr_gain
+from hybridbalance.controllers.nmpc import NMPCController, NMPCSettings
+from hybridbalance.discretisation import hermite_simpson_residual, rk4_step
+from hybridbalance.model import Parameters, casadi_dynamics, dynamics
+from hybridbalance.plants.ode import ODEPlant
+from hybridbalance.simulate import simulate
+
+
+class LiftedNMPC:
+    """Receding-horizon NMPC on the lifted NLP; primal-dual warm start by shifting stages
+    (keyword calls with NumPy arrays: the bookkeeping is not tuned like the controller's)."""
+
+    name = "nmpc_lifted"
+
+    def __init__(self, plugin: str, params: Parameters, u_max: float, dt: float, s: NMPCSettings, qpsol: str = "qrqp"):
+        import casadi as ca
+
+        N = self.N = s.horizon
+        f = casadi_dynamics(params)
+        S = [ca.SX.sym(f"s{k}", 5) for k in range(N + 1)]
+        V = [ca.SX.sym(f"v{k}", 5) for k in range(N)]
+        p = ca.SX.sym("p", 4)
+        w, g = [], []
+        for k in range(N + 1):
+            w.append(S[k])
+            if k < N:
+                w.append(V[k])
+        Qd = ca.DM(list(s.Q))
+        J = sum(ca.dot(Qd * S[k][:4], S[k][:4]) + s.R * S[k][4] ** 2 for k in range(N))
+        F = [f(S[k][:4], S[k][4]) for k in range(N + 1)]
+        for k in range(N):
+            g.append(S[k + 1] - V[k])  # gap-closing, identity on s_{k+1}
+            if k == 0:
+                g.append(S[0][:4] - p)
+            # the end rate is taken on v_k (equal to s_{k+1} by the gap row): a path row may
+            # only use its own stage's variables
+            g.append(hermite_simpson_residual(lambda a, b: f(a, b), S[k][:4], S[k][4], V[k][4], V[k][:4], dt,
+                                              f_k=F[k], f_next=f(V[k][:4], V[k][4])))
+            if k == N - 1:
+                g.append(V[k][4] - S[k][4])  # held closure u_N = u_{N-1}, local to stage N-1
+        self.nw = 10 * N + 5
+        self.ng = 5 * N + 4 + 4 * N + 1
+        lbw, ubw = -np.inf * np.ones(self.nw), np.inf * np.ones(self.nw)
+        self.u_idx = [10 * k + 4 for k in range(N + 1)]
+        lbw[self.u_idx], ubw[self.u_idx] = -u_max, u_max
+        self.lbw, self.ubw = lbw, ubw
+        nx, nu, ngs = [5] * (N + 1), [5] * N + [0], [8] + [4] * (N - 2) + [5, 0]
+        struct = {"N": N, "nx": nx, "nu": nu, "ng": ngs}
+        opts: dict = {"print_time": False}
+        if plugin == "fatrop":
+            opts.update({"structure_detection": "manual", **struct, "fatrop": {"print_level": 0, "tol": 1e-8, "max_iter": 100}})
+        else:
+            qo: dict = {"error_on_fail": False}
+            if qpsol == "hpipm":
+                qo.update(struct)
+            else:
+                qo.update({"print_iter": False, "print_header": False})
+            opts.update({"qpsol": qpsol, "qpsol_options": qo, "print_header": False, "print_iteration": False,
+                         "print_status": False, "tol_pr": s.tol, "tol_du": s.tol, "max_iter": s.max_iter, "error_on_fail": False})
+        self.solver = ca.nlpsol("lifted", plugin if plugin == "fatrop" else "sqpmethod",
+                                {"x": ca.vertcat(*w), "p": p, "f": J, "g": ca.vertcat(*g)}, opts)
+        self.K = lqr_gain(params)
+        self.f_np = lambda x, u: dynamics(x, u, params)  # noqa: E731
+        self.u_max, self.dt = u_max, dt
+        perm = np.arange(self.nw)
+        perm[: self.nw - 15] = np.arange(10, self.nw - 5)  # stage k <- stage k+1
+        perm[self.nw - 15: self.nw - 5] = np.r_[np.arange(self.nw - 5, self.nw), np.arange(self.nw - 5, self.nw)]
+        self.perm = perm
+        # multipliers: rows per stage are [gap (5), (x_0 = p (4) at k = 0), defect (4), (closure at N-1)]
+        rows, r = [], 0
+        for k in range(N):
+            gap = list(range(r, r + 5)); r += 5
+            if k == 0:
+                r += 4  # x_0 = p keeps its place
+            d = list(range(r, r + 4)); r += 4
+            rows.append(gap + d)
+            if k == N - 1:
+                r += 1
+        perm_g = np.arange(self.ng)
+        for k in range(N - 1):
+            perm_g[rows[k]] = rows[k + 1]
+        self.perm_g = perm_g
+        self.reset()
+
+    def reset(self):
+        self.w = self.lam_x = self.lam_g = None
+        self.times: list[float] = []
+        self.iters = 0
+        self.failures = 0
+
+    def statistics(self):
+        return {"iterations_total": self.iters, "failures": self.failures}
+
+    def _guess(self, x):
+        w = np.zeros(self.nw)
+        for k in range(self.N + 1):
+            u = saturate(float(-(self.K @ x).item()), self.u_max)
+            w[10 * k: 10 * k + 5] = np.r_[x, u]
+            if k > 0:
+                w[10 * (k - 1) + 5: 10 * (k - 1) + 10] = np.r_[x, u]
+            x = rk4_step(self.f_np, x, u, self.dt)
+        return w
+
+    def make_step(self, t, x):
+        t0 = time.perf_counter()
+        x = np.asarray(x, float)
+        args = {"p": x, "lbx": self.lbw, "ubx": self.ubw, "lbg": 0, "ubg": 0}
+        if self.w is None:
+            args["x0"] = self._guess(x)
+        else:
+            w0 = self.w[self.perm]
+            w0[:4] = x
+            args.update({"x0": w0, "lam_x0": self.lam_x[self.perm], "lam_g0": self.lam_g[self.perm_g]})
+        sol = self.solver(**args)
+        st = self.solver.stats()
+        self.iters += int(st.get("iter_count", 0))
+        ok = bool(st.get("success", False))
+        w = np.asarray(sol["x"]).ravel()
+        if ok and np.all(np.isfinite(w)):
+            self.w = w
+            self.lam_x, self.lam_g = np.asarray(sol["lam_x"]).ravel(), np.asarray(sol["lam_g"]).ravel()
+            u = saturate(float(w[4]), self.u_max)
+        else:
+            self.failures += 1
+            self.w = None
+            u = saturate(float(-(self.K @ x).item()), self.u_max)
+        dt = time.perf_counter() - t0
+        self.times.append(dt)
+        return u, StepInfo(mode="nmpc", solve_time=dt, iterations=int(st.get("iter_count", 0)), status=str(st.get("return_status")), fallback=not ok)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--theta0", type=float, default=45.0, help="initial pitch (deg)")
+    ap.add_argument("--duration", type=float, default=4.0, help="simulated seconds")
+    a = ap.parse_args(argv)
+    P, dt, u_max = Parameters(), 0.02, 80.0
+    x0 = [0.0, math.radians(a.theta0), 0.0, 0.0]
+    ref_ctrl = NMPCController(P, u_max, dt)
+    ref = simulate(ref_ctrl, ODEPlant(P), x0, a.duration, dt)
+    st = ref_ctrl.statistics()
+    print(json.dumps({"config": "compact_sqp_qrqp (controller default)", "theta0_deg": a.theta0,
+                      "median_ms": st["solve_time_median_s"] * 1e3, "max_ms": st["solve_time_max_s"] * 1e3,
+                      "iterations": st["iterations_total"], "failures": st["failures"]}), flush=True)
+    for name, plugin, qpsol in (("lifted_fatrop", "fatrop", None), ("lifted_sqp_hpipm", "sqpmethod", "hpipm"),
+                                ("lifted_sqp_qrqp", "sqpmethod", "qrqp")):
+        try:
+            c = LiftedNMPC(plugin, P, u_max, dt, NMPCSettings(), qpsol or "qrqp")
+            rec = simulate(c, ODEPlant(P), x0, a.duration, dt)
+        except Exception as exc:
+            print(json.dumps({"config": name, "error": f"{type(exc).__name__}: {str(exc).splitlines()[-1][:300]}"}), flush=True)
+            continue
+        t = np.asarray(c.times) * 1e3
+        n = min(len(rec.x), len(ref.x))
+        print(json.dumps({"config": name, "theta0_deg": a.theta0, "median_ms": float(np.median(t)), "max_ms": float(t.max()),
+                          "iterations": c.iters, "failures": c.failures, "outcome": rec.outcome,
+                          "max_theta_diff_rad": float(np.max(np.abs(rec.x[:n, 1] - ref.x[:n, 1])))}), flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
