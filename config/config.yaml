@@ -57,7 +57,9 @@ nmpc:                # Sect. 3.3, Eqs. 38-40 (every key: hybridbalance.controlle
   horizon: 50                      # samples
   terminal_weight: 0.0             # -, 0 = Eq. 38 as printed
   input_interpolation: linear      # u_m = (u_k + u_k+1)/2 as around Eq. 46 (the plant holds u: documented)
-  # Fastest configuration that meets the accuracy target in benchmarks/nmpc_speed.py (README).
+  # Fastest configuration that meets the accuracy target in benchmarks/nmpc_speed.py short of JIT
+  # (README): 1.1 ms median vs 10.1 ms for plain IPOPT. jit: true is faster per solve (0.8 ms) but
+  # its 15-18 s build per process exceeds the whole NMPC solve time of a pipeline job.
   solver: sqpmethod
   qpsol: qrqp
   expand: true

@@ -124,10 +124,10 @@ properties:
       horizon: {type: integer, description: "Prediction horizon N_p (samples). Paper silent; 50 x 0.02 s = 1 s from the horizon study.", default: 50, minimum: 1, maximum: 500}
       terminal_weight: {type: number, description: "Factor on a terminal cost x_N^T P x_N with the LQR Riccati matrix (-); 0 = Eq. 38 as printed.", default: 0.0, minimum: 0, maximum: 1.0e+6}
       input_interpolation: {type: string, enum: [linear, zoh], description: "Input inside a collocation interval: linear (u_m = (u_k+u_k+1)/2, Eq. 46) or zero-order hold (-).", default: linear}
-      solver: {type: string, enum: [sqpmethod, ipopt, fatrop, rti], description: "NLP solver (-); sqpmethod+qrqp is the fastest accurate configuration of benchmarks/nmpc_speed.py.", default: sqpmethod}
+      solver: {type: string, enum: [sqpmethod, ipopt, fatrop, rti], description: "NLP solver (-); sqpmethod+qrqp is the fastest accurate configuration of benchmarks/nmpc_speed.py short of JIT.", default: sqpmethod}
       qpsol: {type: string, enum: [qrqp, qpoases, osqp, hpipm], description: "QP solver of sqpmethod/rti (-).", default: qrqp}
       expand: {type: boolean, description: "Expand the MX graph to SX before solving (-).", default: true}
-      jit: {type: boolean, description: "Just-in-time compile the NLP functions with the system C compiler (-); off: 26-56 s build, no gain here.", default: false}
+      jit: {type: boolean, description: "Just-in-time compile the NLP functions with the system C compiler (-); off by default: 15-18 s build per process saves ~0.3 ms per solve, a loss for pipeline jobs of at most ~500 solves.", default: false}
       warm_start: {type: boolean, description: "Start each solve from the shifted previous plan (-).", default: true}
       warm_start_dual: {type: boolean, description: "Also warm-start the multipliers (-).", default: true}
       initial_guess: {type: string, enum: [lqr_rollout, zeros], description: "Guess of a cold start (-).", default: lqr_rollout}

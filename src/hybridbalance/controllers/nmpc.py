@@ -81,11 +81,12 @@ class NMPCSettings:
     input ``u_k`` over interval k (matches the plant's zero-order hold; not the paper's form)."""
     solver: str = "sqpmethod"
     """NLP solver, one of :data:`SOLVERS`. Default: CasADi's SQP with the sparse active-set
-    QP solver qrqp, exact Hessian, expanded, primal warm start: the fastest configuration of
-    ``benchmarks/nmpc_speed.py`` whose closed loop matches the plain-IPOPT baseline to
-    1e-3 rad (measured 4e-9 rad at 45 deg; median 2.0 ms vs 26 ms, max 8.3 ms < 20 ms
-    sample, on the loaded 2-core machine; see the report/README). 'ipopt' is the
-    paper-agnostic reference."""
+    QP solver qrqp, exact Hessian, expanded, primal-dual warm start, tol 1e-6. Measured by
+    ``benchmarks/nmpc_speed.py`` (idle 2-core machine, 3 interleaved repeats): median 1.12 ms
+    (45 deg) / 1.07 ms (35 deg) against 10.1 ms for plain IPOPT, 9.1x / 9.5x, max 7.9 ms
+    < 20 ms sample, 4.4e-9 rad from the baseline. With ``jit=True`` the same configuration is
+    the fastest accurate one (0.82 / 0.86 ms, 12.3x / 11.8x) but its 15-18 s build per process
+    exceeds the whole solve time of a pipeline job (README). 'ipopt' is the reference."""
     qpsol: str = "qrqp"
     """QP solver for 'sqpmethod' and 'rti' (e.g. 'qrqp', 'osqp', 'qpoases', 'hpipm')."""
     expand: bool = True
@@ -93,7 +94,8 @@ class NMPCSettings:
     default is False)."""
     jit: bool = False
     """Just-in-time compile the NLP functions to C with the system compiler (``gcc -O2``);
-    compile cost ~seconds at construction, cached per problem in this process."""
+    the build takes 15-18 s at construction (N_p = 50), cached per problem in this process,
+    and saves ~0.3 ms per SQP solve: worth it beyond ~58,000 solves (README)."""
     warm_start: bool = True
     """Initialise each solve with the plan of the previous one shifted by one sample."""
     warm_start_dual: bool = True
