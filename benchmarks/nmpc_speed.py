@@ -18,13 +18,15 @@ Prints one JSON object per configuration and initial angle::
     config, solver, qpsol, theta0_deg, horizon, repeats, solves, median_ms, p99_ms, max_ms
     (wall time per make_step, i.e. per solve incl. warm-start bookkeeping), iterations
     (one run), failures, real_time_factor (simulated s / wall s of the closed loop),
-    build_s, pipeline_default (equal to NMPCSettings()), max_state_diff_vs_baseline
+    build_s, job_wall_s (first build in the process + one closed loop: what a pipeline job
+    pays), pipeline_default (equal to NMPCSettings()), max_state_diff_vs_baseline
     (inf-norm over all states and samples), max_theta_diff_rad, speedup_median
     (baseline median / median), speedup_range_over_repeats (per-repeat ratios)
 
 then one ``{"summary": true, ...}`` object per angle: the fastest configuration and the
 fastest one within ``--accuracy`` rad of the baseline, each with the three targets of
-the issue (``target_10x``, ``target_max_below_sample``, ``target_accuracy``). A
+the issue (``target_10x``, ``target_max_below_sample``, ``target_accuracy``), and the
+accurate configuration with the least ``job_wall_s`` (``fastest_accurate_per_job``). A
 configuration that cannot be built prints ``{"config": ..., "error": ...}``.
 
 Usage: ``python benchmarks/nmpc_speed.py [--quick] [--repeats R] [--duration S] [--only NAME ...]``.
@@ -103,7 +105,7 @@ def run(name, overrides, theta0_deg, duration, sample_time, u_max, params):
         build_s = time.perf_counter() - t0
         rec = simulate(ctrl, ODEPlant(params), [0.0, math.radians(theta0_deg), 0.0, 0.0], duration, sample_time)
     rtf = (rec.t[-1] - rec.t[0]) / rec.statistics["wall_time_s"]
-    return np.asarray(ctrl._solve_times) * 1e3, rec, ctrl.statistics(), build_s, rtf, settings
+    return np.asarray(ctrl._solve_times) * 1e3, rec, ctrl.statistics(), build_s, rtf, settings, rec.statistics["wall_time_s"]
 
 
 def main(argv=None) -> int:
@@ -125,25 +127,29 @@ def main(argv=None) -> int:
     unknown = [n for n in names if n not in configs]
     if unknown:
         ap.error(f"unknown configuration(s) {unknown}; choose from {list(configs)}")
+    first_build_s: dict[str, float] = {}
     for theta0 in angles:
         # repeats are interleaved (baseline, c1, c2, ..., baseline, c1, ...) so that a slow
         # spell of the machine hits every configuration alike; times are pooled per config
         pooled = {n: [] for n in names}
         first: dict[str, tuple] = {}
         rtfs = {n: [] for n in names}
+        loops = {n: [] for n in names}
         rep_medians = {n: [] for n in names}
         for _ in range(repeats):
             for name in names:
                 if name in first and first[name] is None:
                     continue  # did not build
                 try:
-                    times, rec, st, build_s, rtf, settings = run(name, configs[name], theta0, duration, a.sample_time, a.u_max, params)
+                    times, rec, st, build_s, rtf, settings, loop_s = run(name, configs[name], theta0, duration, a.sample_time, a.u_max, params)
+                    first_build_s.setdefault(name, build_s)  # later builds hit the per-process cache
                 except Exception as exc:  # a configuration that does not build is a result too
                     print(json.dumps({"config": name, "theta0_deg": theta0, "error": _reason(exc)}), flush=True)
                     first[name] = None
                     continue
                 pooled[name].extend(times.tolist())
                 rtfs[name].append(rtf)
+                loops[name].append(loop_s)
                 rep_medians[name].append(float(np.median(times)))
                 if name not in first:
                     first[name] = (rec, st, build_s, settings)
@@ -162,6 +168,8 @@ def main(argv=None) -> int:
                 "median_ms": float(np.median(times)), "p99_ms": float(np.percentile(times, 99)), "max_ms": float(times.max()),
                 "iterations": st["iterations_total"], "failures": st["failures"], "outcome": rec.outcome,
                 "real_time_factor": float(np.median(rtfs[name])), "build_s": build_s,
+                # what one pipeline job pays: a fresh process builds the solver once, then runs
+                "job_wall_s": float(first_build_s[name] + np.median(loops[name])),
                 "pipeline_default": settings == NMPCSettings(),
             }
             if ref is not None:
@@ -190,7 +198,8 @@ def _summary(rows, theta0, sample_ms, accuracy):
     """The issue's three targets for the fastest configuration and the fastest accurate one."""
     cands = [r for r in rows if r["config"] != BASELINE and "speedup_median" in r and r["failures"] == 0]
     out = {"summary": True, "theta0_deg": theta0}
-    for key, pool in (("fastest", cands), ("fastest_accurate", [r for r in cands if r["max_theta_diff_rad"] <= accuracy])):
+    accurate = [r for r in cands if r["max_theta_diff_rad"] <= accuracy]
+    for key, pool in (("fastest", cands), ("fastest_accurate", accurate)):
         if not pool:
             out[key] = None
             continue
@@ -202,6 +211,10 @@ def _summary(rows, theta0, sample_ms, accuracy):
             "target_10x": r["speedup_median"] >= 10.0, "target_max_below_sample": r["max_ms"] < sample_ms,
             "target_accuracy": r["max_theta_diff_rad"] <= accuracy,
         }
+    # per job rather than per solve: build (JIT compilation) plus one closed loop in a fresh process
+    out["fastest_accurate_per_job"] = (
+        {k: r[k] for k in ("config", "job_wall_s", "build_s", "median_ms", "speedup_median")}
+        if (r := min(accurate, key=lambda r: r["job_wall_s"], default=None)) else None)
     return out
 
 

@@ -14,20 +14,22 @@ bench = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(bench)
 
 
-def _row(name, median, theta_diff, max_ms=5.0, failures=0, base=10.0):
-    return {"config": name, "median_ms": median, "max_ms": max_ms, "failures": failures,
+def _row(name, median, theta_diff, max_ms=5.0, failures=0, base=10.0, job=1.0):
+    return {"config": name, "median_ms": median, "max_ms": max_ms, "failures": failures, "job_wall_s": job,
+            "build_s": job / 2,
             "max_theta_diff_rad": theta_diff, "speedup_median": base / median,
             "speedup_range_over_repeats": [base / median, base / median]}
 
 
 def test_summary_judges_the_fastest_and_the_fastest_accurate_configuration():
-    rows = [_row(bench.BASELINE, 10.0, 0.0), _row("sqp", 0.8, 1e-9), _row("rti", 0.5, 2e-3),
-            _row("broken", 0.1, 0.0, failures=3)]
+    rows = [_row(bench.BASELINE, 10.0, 0.0), _row("sqp_jit", 0.8, 1e-9, job=16.0), _row("sqp", 1.1, 1e-9, job=0.5),
+            _row("rti", 0.5, 2e-3), _row("broken", 0.1, 0.0, failures=3)]
     s = bench._summary(rows, 45.0, sample_ms=20.0, accuracy=1e-3)
     assert s["fastest"]["config"] == "rti"  # a configuration with failures is never a candidate
     assert s["fastest"]["target_10x"] and not s["fastest"]["target_accuracy"]
-    assert s["fastest_accurate"]["config"] == "sqp"
+    assert s["fastest_accurate"]["config"] == "sqp_jit"
     assert s["fastest_accurate"]["target_10x"] and s["fastest_accurate"]["target_accuracy"]
+    assert s["fastest_accurate_per_job"]["config"] == "sqp"  # the JIT build outweighs its faster solves
     slow = bench._summary([_row(bench.BASELINE, 10.0, 0.0), _row("sqp", 1.2, 1e-9, max_ms=25.0)], 35.0, 20.0, 1e-3)
     assert not slow["fastest"]["target_10x"] and not slow["fastest"]["target_max_below_sample"]
 
