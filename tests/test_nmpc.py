@@ -212,3 +212,17 @@ def test_default_nmpc_recovers_from_45_deg():
     rec = simulate(c, ODEPlant(P), x0(45), 5.0, DT)
     assert rec.outcome == "completed" and abs(math.degrees(rec.theta[-1])) < 1.0
     assert c.statistics()["failures"] == 0
+
+
+def test_real_time_iteration_takes_one_sqp_step_per_sample_and_tracks_the_converged_loop():
+    rti = NMPCController(P, UMAX, DT, replace(DEFAULT, solver="rti"))
+    sqp = NMPCController(P, UMAX, DT, DEFAULT)
+    r_rti = simulate(rti, ODEPlant(P), x0(30), 0.6, DT)
+    r_sqp = simulate(sqp, ODEPlant(P), x0(30), 0.6, DT)
+    st = rti.statistics()
+    assert st["failures"] == 0 and st["iterations_total"] == st["solve_count"] == 30
+    assert sqp.statistics()["iterations_total"] > st["iterations_total"]
+    # one Newton step per sample lags the optimum a little (measured 1.9e-4 rad from 30 deg);
+    # within the benchmark's 1e-3 rad accuracy target at this angle
+    dev = np.max(np.abs(r_rti.theta - r_sqp.theta))
+    assert 0 < dev < 1e-3
