@@ -4,7 +4,7 @@ At every sample the controller solves the nonlinear programme
 
 .. math::
 
-    \\min_{x_0..x_N,\\,u_0..u_N} \\sum_{i=0}^{N_p-1} x_i^T Q_n x_i + R_n u_i^2
+    \\min_{x_0..x_N,\\,u_0..u_{N-1}} \\sum_{i=0}^{N_p-1} x_i^T Q_n x_i + R_n u_i^2
     \\;[+\\; w_T\\, x_N^T Q_n x_N]
 
 subject to ``x_0 = x(t_k)`` (measured state), the Hermite-Simpson defect
@@ -17,15 +17,18 @@ the same dynamics the plant integrates.
 Choices the paper leaves open (all in :class:`NMPCSettings`):
 
 * **No terminal term** by default, exactly as Eq. 38 is printed (``terminal_weight=0``).
-  ``u_N`` (needed by the last Hermite-Simpson interval) is bounded but not weighted.
+* **Horizon closure.** The last Hermite-Simpson interval needs the input at its end,
+  ``u_N``, which Eqs. 38 and 40 do not list: it is held, ``u_N = u_{N-1}``
+  (:class:`_Transcription` gives the reason).
 * **Input interpolation.** The prediction model interpolates ``u`` linearly inside an
   interval (``u_m = (u_k + u_{k+1})/2``, the paper's form, default), whereas the plant
   holds ``u_0`` constant over the sample (zero-order hold). This model-plant mismatch is
   inherent in the paper's transcription. ``input_interpolation="zoh"`` instead uses
   ``u_k`` at both ends and the midpoint of interval ``k`` (piecewise-constant input,
   matching the plant; *not* the paper's form).
-* **Warm start and pauses.** After a solve the plan (primal and, for IPOPT, dual) is
-  shifted by one sample and used as the next initial guess. If the next call does not
+* **Warm start and pauses.** After a solve the plan and its multipliers are shifted by
+  one sample and used as the next initial guess (IPOPT uses the multipliers through
+  ``warm_start_init_point``, SQP for its first Hessian and active set). If the next call does not
   come exactly one sample later (first call, or the hybrid controller handed over to LQR
   in between) the stored plan is stale: the guess is rebuilt from a saturated-LQR
   rollout of the prediction model from the current state, with zero multipliers.
@@ -36,7 +39,7 @@ Choices the paper leaves open (all in :class:`NMPCSettings`):
 
 Solver configurations (see ``benchmarks/nmpc_speed.py``): ``"ipopt"`` (interior point),
 ``"fatrop"`` (structure-exploiting interior point), ``"sqpmethod"`` (SQP with a QP solver
-``qpsol``) and ``"rti"`` (real-time iteration: one SQP iteration per sample from the
+``qpsol``) and ``"rti"`` (real-time iteration: one full SQP step per sample from the
 shifted plan).
 """
 
