@@ -190,7 +190,6 @@ class _Transcription:
         import casadi as ca
 
         self.N = N = int(s.horizon)
-        self.nu_nodes = N
         self.linear = s.input_interpolation == "linear"
         f = casadi_dynamics(params, options)
         # MX symbols calling the SX dynamics: what a user of Opti/nlpsol typically writes;
@@ -223,19 +222,18 @@ class _Transcription:
                 g.append(hermite_simpson_residual(fx, X[i], U[i], U[i], X[i + 1], dt))
         self.ng = 4 * (N + 1)
         nlp = {"x": ca.vertcat(*w), "p": P, "f": J, "g": ca.vertcat(*g)}
-        self.lbw = -np.inf * np.ones(self.nw)
-        self.ubw = np.inf * np.ones(self.nw)
-        self.lbw[self.u_index] = -u_max
-        self.ubw[self.u_index] = u_max
-        self.lbg = np.zeros(self.ng)
-        self.ubg = np.zeros(self.ng)
+        lbw = -np.inf * np.ones(self.nw)
+        ubw = np.inf * np.ones(self.nw)
+        lbw[self.u_index] = -u_max
+        ubw[self.u_index] = u_max
         self.solver_name = s.solver
         plugin, opts = self._plugin_and_options(s)
         self.solver = ca.nlpsol("nmpc", plugin, nlp, opts)
         self.plugin = plugin
         # positional call (Function.call with a list) with the constant bounds converted
         # once: the keyword call converts every array on every solve (measured ~0.15 ms)
-        self.bounds_dm = [ca.DM(a) for a in (self.lbw, self.ubw, self.lbg, self.ubg)]
+        self.bounds_dm = [ca.DM(lbw), ca.DM(ubw), ca.DM.zeros(self.ng), ca.DM.zeros(self.ng)]
+        self.DM = ca.DM  # the controller converts each measured state once, with this
         names_in, names_out = self.solver.name_in(), self.solver.name_out()
         assert names_in[:8] == ["x0", "p", "lbx", "ubx", "lbg", "ubg", "lam_x0", "lam_g0"], names_in
         self.out_x, self.out_lam_x, self.out_lam_g = (names_out.index(n) for n in ("x", "lam_x", "lam_g"))
@@ -256,11 +254,10 @@ class _Transcription:
         perm_w = np.arange(self.nw)
         for i in range(self.N):
             perm_w[self.x_index[i]] = self.x_index[i + 1]
-        for i in range(self.nu_nodes - 1):
+        for i in range(self.N - 1):
             perm_w[self.u_index[i]] = self.u_index[i + 1]
         perm_g = np.arange(self.ng)
         perm_g[4:-4] = np.arange(8, self.ng)
-        self.perm_w, self.perm_g = perm_w, perm_g
         w, lx, lg, p = ca.MX.sym("w", self.nw), ca.MX.sym("lam_x", self.nw), ca.MX.sym("lam_g", self.ng), ca.MX.sym("p", 4)
         assert self.x_index[0] == [0, 1, 2, 3]
         self.shift_w = ca.Function("shift_w", [w, p], [ca.vertcat(p, w[perm_w.tolist()][4:])])
@@ -317,12 +314,6 @@ def _merge(a: dict, b: Mapping) -> dict:
     for k, v in b.items():
         out[k] = _merge(out[k], v) if isinstance(v, Mapping) and isinstance(out.get(k), dict) else v
     return out
-
-
-def _ca():
-    import casadi
-
-    return casadi
 
 
 _CACHE: dict[tuple, _Transcription] = {}
@@ -400,7 +391,7 @@ class NMPCController:
         for i in range(pr.N + 1):
             u = self.lqr_law(x)
             w[pr.x_index[i]] = x
-            if i < pr.nu_nodes:
+            if i < pr.N:
                 w[pr.u_index[i]] = u
             x = rk4_step(self._f_np, x, u, self.sample_time)
             if not np.all(np.isfinite(x)) or abs(x[1]) > math.pi:
@@ -416,7 +407,7 @@ class NMPCController:
         pr = self.problem
         s = self.settings
         x = np.asarray(x, float).reshape(4)
-        x_dm = _ca().DM(x)  # converted once, used by the shift and the solve
+        x_dm = pr.DM(x)  # converted once, used by the shift and the solve
         fresh = self._is_fresh(t) and self._w is not None
         lam_x0 = lam_g0 = 0.0
         if fresh and s.warm_start:
@@ -460,7 +451,7 @@ class NMPCController:
             self._w = w
             self._lam_g = sol[pr.out_lam_g]
             self._lam_x = sol[pr.out_lam_x]
-            self._u_next = float(w[pr.u_index[1]]) if pr.nu_nodes > 1 else None
+            self._u_next = float(w[pr.u_index[1]]) if pr.N > 1 else None
             self._plan_ok = True
         else:
             self._counts["failures"] += 1
