@@ -33,7 +33,7 @@ from __future__ import annotations
 import importlib
 import json
 import math
-from dataclasses import asdict, dataclass, field, fields, replace
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
@@ -128,12 +128,13 @@ class TwinSettings:
 
     @classmethod
     def from_mapping(cls, m: Mapping[str, Any]) -> "TwinSettings":
-        known = {f.name for f in fields(cls)}
-        extra = sorted(set(m) - known - {"parameters", "controller_config"})
-        if extra:
-            raise KeyError(f"prototype_twin: unknown key(s) {extra}")
-        kw = {k: (tuple(v) if k == "initial_tilts_deg" else v) for k, v in m.items() if k in known}
-        return cls(**kw)
+        """From the ``prototype_twin`` section; its nested ``parameters`` and
+        ``controller_config`` are read by :func:`write_twin_logs`. Unknown keys and wrong
+        types raise :class:`hybridbalance.config.ConfigError` naming the key."""
+        from hybridbalance.config import settings_from_mapping
+
+        own = {k: v for k, v in m.items() if k not in ("parameters", "controller_config")}
+        return settings_from_mapping(cls, own, "prototype_twin")
 
 
 TWIN_CONTROLLER_CONFIG: dict[str, Any] = {"lqr": {"Q": [25.0, 400.0, 4.0, 1.0], "R": 400.0}}
