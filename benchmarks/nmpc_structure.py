@@ -126,10 +126,14 @@ class LiftedNMPC:
     def statistics(self):
         return {"iterations_total": self.iters, "failures": self.failures}
 
+    def _lqr(self, x) -> float:
+        """The controller's fallback and rollout law ``sat(-K x)``."""
+        return saturate(float(-(self.K @ x).item()), self.u_max)
+
     def _guess(self, x):
         w = np.zeros(self.nw)
         for k in range(self.N + 1):
-            u = saturate(float(-(self.K @ x).item()), self.u_max)
+            u = self._lqr(x)
             w[10 * k: 10 * k + 5] = np.r_[x, u]
             if k > 0:
                 w[10 * (k - 1) + 5: 10 * (k - 1) + 10] = np.r_[x, u]
@@ -158,7 +162,7 @@ class LiftedNMPC:
         else:
             self.failures += 1
             self.w = None
-            u = saturate(float(-(self.K @ x).item()), self.u_max)
+            u = self._lqr(x)
         dt = time.perf_counter() - t0
         self.times.append(dt)
         return u, StepInfo(mode="nmpc", solve_time=dt, iterations=int(st.get("iter_count", 0)), status=str(st.get("return_status")), fallback=not ok)
