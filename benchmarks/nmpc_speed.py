@@ -97,15 +97,14 @@ def _quiet_stdout():
 
 
 def run(name, overrides, theta0_deg, duration, sample_time, u_max, params):
-    """One closed loop; returns (per-solve times in ms, trajectory, statistics, build s, rtf)."""
+    """One closed loop: (per-solve times in ms, record, statistics, build s, settings, loop wall s)."""
     settings = replace(NMPCSettings(), **overrides)
     with _quiet_stdout():
         t0 = time.perf_counter()
         ctrl = NMPCController(params, u_max, sample_time, settings)  # JIT/builds cached per process
         build_s = time.perf_counter() - t0
         rec = simulate(ctrl, ODEPlant(params), [0.0, math.radians(theta0_deg), 0.0, 0.0], duration, sample_time)
-    rtf = (rec.t[-1] - rec.t[0]) / rec.statistics["wall_time_s"]
-    return np.asarray(ctrl._solve_times) * 1e3, rec, ctrl.statistics(), build_s, rtf, settings, rec.statistics["wall_time_s"]
+    return np.asarray(ctrl._solve_times) * 1e3, rec, ctrl.statistics(), build_s, settings, rec.statistics["wall_time_s"]
 
 
 def main(argv=None) -> int:
@@ -133,7 +132,6 @@ def main(argv=None) -> int:
         # spell of the machine hits every configuration alike; times are pooled per config
         pooled = {n: [] for n in names}
         first: dict[str, tuple] = {}
-        rtfs = {n: [] for n in names}
         loops = {n: [] for n in names}
         rep_medians = {n: [] for n in names}
         for _ in range(repeats):
@@ -141,14 +139,13 @@ def main(argv=None) -> int:
                 if name in first and first[name] is None:
                     continue  # did not build
                 try:
-                    times, rec, st, build_s, rtf, settings, loop_s = run(name, configs[name], theta0, duration, a.sample_time, a.u_max, params)
+                    times, rec, st, build_s, settings, loop_s = run(name, configs[name], theta0, duration, a.sample_time, a.u_max, params)
                     first_build_s.setdefault(name, build_s)  # later builds hit the per-process cache
                 except Exception as exc:  # a configuration that does not build is a result too
                     print(json.dumps({"config": name, "theta0_deg": theta0, "error": _reason(exc)}), flush=True)
                     first[name] = None
                     continue
                 pooled[name].extend(times.tolist())
-                rtfs[name].append(rtf)
                 loops[name].append(loop_s)
                 rep_medians[name].append(float(np.median(times)))
                 if name not in first:
@@ -167,7 +164,7 @@ def main(argv=None) -> int:
                 "repeats": len(rep_medians[name]), "solves": int(times.size),
                 "median_ms": float(np.median(times)), "p99_ms": float(np.percentile(times, 99)), "max_ms": float(times.max()),
                 "iterations": st["iterations_total"], "failures": st["failures"], "outcome": rec.outcome,
-                "real_time_factor": float(np.median(rtfs[name])), "build_s": build_s,
+                "real_time_factor": float((rec.t[-1] - rec.t[0]) / np.median(loops[name])), "build_s": build_s,
                 # what one pipeline job pays: a fresh process builds the solver once, then runs
                 "job_wall_s": float(first_build_s[name] + np.median(loops[name])),
                 "pipeline_default": settings == NMPCSettings(),
