@@ -5,6 +5,8 @@
 #                   pytest (all of tests/), and the whole pipeline compared with tests/reference
 #                   (make reproduce-check)
 #   make test-fast  pytest without the `slow` and `pipeline` markers
+#   make mutation   mutation testing of the core modules (mutmut; long), then the score
+#   make mutation-ci  the fixed subset CI runs (a few minutes), failing below 90 %
 #   make lock       regenerate environment.lock from pyproject.toml (needs the package registries)
 #   make reference  refresh the committed reference outputs that CI compares against
 #   make clean      remove the virtualenvs and caches (never results/ or paper_figures/)
@@ -37,7 +39,7 @@ PIP_COMPILE := CUSTOM_COMPILE_COMMAND="make lock" $(LOCK_BIN)/pip-compile \
 	--generate-hashes --extra test --all-build-deps --allow-unsafe --strip-extras \
 	--no-emit-index-url --no-emit-find-links --quiet
 
-.PHONY: all venv test test-fast lint lock lock-tools reference reproduce-check clean
+.PHONY: all venv test test-fast lint lock lock-tools reference reproduce-check mutation mutation-ci clean
 
 all: $(INSTALLED)
 	$(BIN)/snakemake -c$(CORES)
@@ -72,6 +74,22 @@ endef
 test: lint
 	$(call run_pytest,tests/)
 	$(MAKE) reproduce-check
+
+# Mutation testing ([tool.mutmut] in pyproject.toml): every core module against the fast suite; long
+# (hours on 2 cores); `mutmut results` / `mutmut show NAME` afterwards; reruns only changed functions.
+mutation: $(INSTALLED)
+	$(BIN)/mutmut run --max-children $(CORES)
+	$(BIN)/python tests/mutation/score.py score --mutmut $(BIN)/mutmut
+
+# The fixed subset CI runs (tests/mutation/score.py: CI_MODULES against CI_TESTS), in a copy of the
+# tree whose [tool.mutmut] is narrowed to it; fails below 90 % of the non-equivalent mutants killed.
+MUTATION_CI := build/mutation-ci
+mutation-ci: $(INSTALLED)
+	rm -rf $(MUTATION_CI) && mkdir -p $(MUTATION_CI)
+	cp -r src tests config $(MUTATION_CI)/
+	$(BIN)/python tests/mutation/score.py ci-config pyproject.toml > $(MUTATION_CI)/pyproject.toml
+	cd $(MUTATION_CI) && $(CURDIR)/$(BIN)/mutmut run --max-children $(CORES)
+	cd $(MUTATION_CI) && $(CURDIR)/$(BIN)/python tests/mutation/score.py score --min 90 --mutmut $(CURDIR)/$(BIN)/mutmut
 
 test-fast: $(INSTALLED)
 	$(call run_pytest,-m "not slow and not pipeline" tests/)

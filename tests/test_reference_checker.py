@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from hybridbalance.reference import compare_tables, compare_tree, main
+from hybridbalance.reference import Difference, compare_tables, compare_tree, finite_float, main, update_references
 
 TABLE = "initial_angle_deg,settling_time_s,outcome\n35,2.5,completed\n45,not settled,failed\n"
 
@@ -98,3 +98,110 @@ def test_claims_compare_verdicts_not_prose(tmp_path):
     verdict = _write(tmp_path / "b/claims.csv", "claim_id,verdict,reason\n1,partly,a\n")
     assert compare_tables(prose, ref) == []
     assert [(d.column, d.reason) for d in compare_tables(verdict, ref)] == [("verdict", "text differs")]
+
+
+def test_differences_carry_both_sides_exactly(tmp_path):
+    def diffs(ours: str, ref: str = TABLE) -> list[Difference]:
+        return compare_tree(_tree(tmp_path, ours=ours, ref=ref))
+
+    f = "results/tables/t.csv"
+    cols = "initial_angle_deg,settling_time_s,outcome"
+    assert diffs(TABLE + "50,3.0,completed\n") == [Difference(f, None, None, "3", "2", "row count differs")]
+    assert diffs("a,b\n1,2\n2,3\n") == [Difference(f, None, None, "a,b", cols, "columns differ")]
+    assert diffs(TABLE.replace("2.5,", "2.5002,")) == [
+        Difference(f, 0, "settling_time_s", "2.5002", "2.5", "differs by 0.0002 > 0.0001")
+    ]
+    assert diffs(TABLE.replace("2.5,", "-2.5,"), TABLE) == [
+        Difference(f, 0, "settling_time_s", "-2.5", "2.5", "differs by 5 > 0.0001")
+    ]
+
+
+def test_difference_text_without_row_or_column():
+    assert str(Difference("f.csv", None, None, "3", "2", "row count differs")) == (
+        "f.csv: row count differs (ours=3, reference=2)"
+    )
+    assert str(Difference("f.csv", 0, "x_s", "1", "2", "r")) == "f.csv row 0 column 'x_s': r (ours=1, reference=2)"
+
+
+def test_a_difference_of_exactly_the_tolerance_passes(tmp_path):
+    ref = _write(tmp_path / "ref.csv", "x_deg\n0\n")
+    assert compare_tables(_write(tmp_path / "a.csv", "x_deg\n0.0001\n"), ref) == []
+    assert len(compare_tables(_write(tmp_path / "b.csv", "x_deg\n0.00010001\n"), ref)) == 1
+
+
+def test_cells_are_compared_as_written(tmp_path):
+    """Booleans, 'NA' and empty cells are text, not parsed values: equal files have no difference."""
+    text = "selected,note,x\nTrue,NA,1\nFalse,,2\n"
+    assert compare_tables(_write(tmp_path / "a.csv", text), _write(tmp_path / "b.csv", text)) == []
+    other = _write(tmp_path / "c.csv", "selected,note,x\nTrue,,1\nFalse,,2\n")
+    assert [(d.column, d.ours, d.reference) for d in compare_tables(other, tmp_path / "a.csv")] == [("note", "", "NA")]
+
+
+def test_non_finite_numbers_are_text():
+    assert finite_float("inf") is None and finite_float("nan") is None and finite_float("-inf") is None
+    assert finite_float("2.5") == 2.5 and finite_float("not settled") is None and finite_float(None) is None
+
+
+def test_every_file_is_checked_after_a_skipped_or_missing_one(tmp_path):
+    _tree(tmp_path)
+    # sorted after t.csv: the timing file (skipped), then a missing output, then a differing one
+    _write(tmp_path / "tests/reference/results/tables/tableB1_timing.csv", "trial,nmpc_s\n1,9.9\n")
+    _write(tmp_path / "tests/reference/results/tables/u.csv", TABLE)
+    _write(tmp_path / "tests/reference/results/tables/v.csv", TABLE)
+    _write(tmp_path / "results/tables/v.csv", TABLE.replace("failed", "stable"))
+    assert [(d.file, d.reason) for d in compare_tree(tmp_path)] == [
+        ("results/tables/u.csv", "output missing"),
+        ("results/tables/v.csv", "text differs"),
+    ]
+    d = compare_tree(tmp_path)[0]
+    assert (d.ours, d.reference) == ("missing", "present")
+    (tmp_path / "tests/reference/results/tables/u.csv").unlink()
+    _write(tmp_path / "results/tables/u.csv", TABLE)
+    _write(tmp_path / "results/tables/w.csv", TABLE)
+    assert [(d.file, d.ours, d.reference, d.reason) for d in compare_tree(tmp_path)] == [
+        ("results/tables/v.csv", "stable", "failed", "text differs"),
+        ("results/tables/u.csv", "present", "missing", "no reference for this output"),
+        ("results/tables/w.csv", "present", "missing", "no reference for this output"),
+    ]
+    empty = tmp_path / "empty/tests/reference"
+    empty.mkdir(parents=True)
+    assert compare_tree(tmp_path / "empty") == [Difference(str(empty), None, None, "-", "-", "no reference files")]
+
+
+def test_command_update_then_compare_in_the_current_directory(tmp_path, monkeypatch, capsys):
+    _write(tmp_path / "results/tables/t.csv", TABLE)
+    _write(tmp_path / "results/audit/a.csv", TABLE)
+    monkeypatch.chdir(tmp_path)
+    assert main(["update"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out == [
+        f"updated {Path('tests/reference/results/tables/t.csv')}",
+        f"updated {Path('tests/reference/results/audit/a.csv')}",
+    ]
+    assert (tmp_path / "tests/reference/results/tables/t.csv").read_text() == TABLE
+    assert main(["compare"]) == 0
+    assert capsys.readouterr().out == "0 difference(s) from the references\n"
+    _write(tmp_path / "results/tables/t.csv", TABLE.replace("failed", "stable"))
+    assert main(["compare"]) == 1
+    assert capsys.readouterr().out.splitlines() == [
+        "results/tables/t.csv row 1 column 'outcome': text differs (ours=stable, reference=failed)",
+        "1 difference(s) from the references",
+    ]
+
+
+def test_update_returns_the_written_files(tmp_path):
+    _write(tmp_path / "results/tables/t.csv", TABLE)
+    assert update_references(tmp_path) == [tmp_path / "tests/reference/results/tables/t.csv"]
+
+
+def test_command_line_usage(capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["refresh"])
+    assert e.value.code == 2
+    err = capsys.readouterr().err
+    assert err.startswith("usage: python -m hybridbalance.reference [-h] [--repo REPO] {compare,update}")
+    assert "invalid choice: 'refresh' (choose from 'compare', 'update')" in err
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    help_text = " ".join(capsys.readouterr().out.split())  # argparse wraps to the terminal width
+    assert "Reference outputs: compare the pipeline's tables with the committed references." in help_text

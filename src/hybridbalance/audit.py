@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from hybridbalance.metrics import FIVE_INDEX_WEIGHTS, five_index_cost
+from hybridbalance.metrics import MetricSettings, five_index_cost
 
 __all__ = ["paper_consistency", "AUDIT_COLUMNS"]
 
@@ -59,8 +59,7 @@ def paper_consistency(paper_dir: str | Path) -> pd.DataFrame:
         t2["steady_state_sd_deg"],
         t2["drift_rate_deg_s"],
         t2["max_steady_state_deviation_deg"],
-        FIVE_INDEX_WEIGHTS,
-        1.2,
+        MetricSettings(),
     )
     for th, jp, jr in zip(t2["threshold_rad"], t3["five_index_cost"], J):
         rows.append(_row(f"Table 3: J5 at theta_sw={th:.3f} rad from Table 2", float(jp), float(jr), 2e-4))

@@ -30,7 +30,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from hybridbalance.settings import FIVE_INDEX_WEIGHTS, MetricSettings
+from hybridbalance.settings import MetricSettings
 
 __all__ = [
     "PerformanceIndices",
@@ -39,7 +39,6 @@ __all__ = [
     "steady_state_mask",
     "performance_indices",
     "five_index_cost",
-    "FIVE_INDEX_WEIGHTS",
     "NOT_SETTLED",
 ]
 
@@ -87,13 +86,12 @@ def settling_time(t: np.ndarray, theta: np.ndarray, band: float) -> float | None
     k = int(outside[-1])
     if k == a.size - 1:
         return None
-    # crossing between samples k (outside) and k+1 (inside)
+    # crossing between samples k (outside, a0 > band) and k+1 (inside, a1 <= band): a0 > a1
     a0, a1 = a[k], a[k + 1]
-    frac = (a0 - band) / (a0 - a1) if a0 != a1 else 1.0
-    return float(t[k] + frac * (t[k + 1] - t[k]))
+    return float(t[k] + (a0 - band) / (a0 - a1) * (t[k + 1] - t[k]))
 
 
-def steady_state_mask(t: np.ndarray, fraction: float = 0.10) -> np.ndarray:
+def steady_state_mask(t: np.ndarray, fraction: float) -> np.ndarray:
     """Boolean mask of the trailing ``fraction`` of the time span."""
     t = np.asarray(t, float)
     start = t[-1] - fraction * (t[-1] - t[0])
@@ -124,6 +122,8 @@ def performance_indices(
         raise ValueError(f"need at least 3 samples to compute indices, got {t.size}")
     if not (np.all(np.isfinite(t)) and np.all(np.isfinite(th))):
         raise ValueError("time and pitch must be finite")
+    if t.shape != th.shape or np.any(np.diff(t) <= 0):
+        raise ValueError("time must increase strictly, one pitch sample per time")
     th0 = math.degrees(theta0) if theta0 is not None else th[0]
     band = settings.tolerance_fraction * abs(th0)
     ts = None if failed else settling_time(t, th, band)
@@ -131,7 +131,8 @@ def performance_indices(
     tw, thw = t[mask], th[mask]
     if tw.size >= 2:
         sd = float(np.std(thw, ddof=1))
-        slope = float(np.polyfit(tw - tw[0], thw, 1)[0]) if np.ptp(tw) > 0 else 0.0
+        tc = tw - tw.mean()  # least-squares slope; time increases strictly, so tc @ tc > 0
+        slope = float(tc @ thw / (tc @ tc))
     else:
         sd, slope = 0.0, 0.0
     return PerformanceIndices(
@@ -159,20 +160,19 @@ def five_index_cost(
     steady_state_sds: Iterable[float],
     drift_rates: Iterable[float],
     max_deviations: Iterable[float],
-    weights: Sequence[float] = FIVE_INDEX_WEIGHTS,
-    unsettled_factor: float = 1.2,
+    settings: MetricSettings = MetricSettings(),
 ) -> np.ndarray:
     """Five-index composite cost ``J5`` of each candidate, Eqs. 41-43.
 
     Each index is min-max normalised over the candidate set (Eq. 41); drift enters as
-    ``|d_r|``. A candidate that never settled (``None``) is given ``unsettled_factor``
-    times the largest settled time (with that rule the paper's Table 2 gives its
-    Table 3 to within 2e-4). If no candidate settled, the settling-time column carries
+    ``|d_r|``, weighted by ``settings.weights``. A candidate that never settled (``None``)
+    is given ``settings.unsettled_factor`` times the largest settled time (with that rule
+    the paper's Table 2 gives its Table 3 to within 2e-4). If no candidate settled, the settling-time column carries
     no information and normalises to 0.
     """
     ts_list = list(settling_times)
     settled = [v for v in ts_list if v is not None]
-    fill = unsettled_factor * max(settled) if settled else 0.0
+    fill = settings.unsettled_factor * max(settled) if settled else 0.0
     ts = np.array([fill if v is None else v for v in ts_list], float)
     cols = [
         ts,
@@ -184,6 +184,6 @@ def five_index_cost(
     n = ts.size
     if any(c.size != n for c in cols):
         raise ValueError("all index columns must have the same length")
-    if len(weights) != 5:
-        raise ValueError(f"need 5 weights, got {len(weights)}")
-    return sum(w * _min_max(c) for w, c in zip(weights, cols))
+    if len(settings.weights) != 5:
+        raise ValueError(f"need 5 weights, got {len(settings.weights)}")
+    return sum(w * _min_max(c) for w, c in zip(settings.weights, cols))

@@ -56,6 +56,8 @@ rule step_disturbance_table:
         "logs/step_disturbance_table/step_disturbance_table.log",
     conda:
         ENV
+    params:
+        cfg=subconfig("metrics.steady_state_fraction"),
     script:
         "../scripts/step_disturbance_table.py"
 

@@ -111,16 +111,20 @@ def pulse_table(run_files: Sequence[tuple[str | Path, str | Path]], cfg: Mapping
 def step_table(run_files: Sequence[tuple[str | Path, str | Path]], cfg: Mapping[str, Any]) -> pd.DataFrame:
     """``step_force_N, max_post_step_deviation_deg, time_of_max_s, final_angle_deg, outcome``.
 
-    ``final_angle_deg`` is the mean pitch over the last 10 % of the run (the lean the
-    controller settles to under the persistent force; signed).
+    ``final_angle_deg`` is the mean pitch over the steady-state window of the run
+    (``metrics.steady_state_fraction``, 10 %; the lean the controller settles to under the
+    persistent force; signed).
     """
     from hybridbalance.metrics import steady_state_mask
 
+    fraction = as_settings(cfg).metrics.steady_state_fraction
     rows = []
     for csv_path, meta_path in run_files:
         rec, case = load_run(csv_path, meta_path)
         peak, t_peak = post_onset_peak(rec.t, rec.theta, case.onset)
-        final: Any = "failed" if rec.failed else float(np.degrees(np.mean(rec.theta[steady_state_mask(rec.t)])))
+        final: Any = (
+            "failed" if rec.failed else float(np.degrees(np.mean(rec.theta[steady_state_mask(rec.t, fraction)])))
+        )
         rows.append(
             {
                 "step_force_N": case.force,

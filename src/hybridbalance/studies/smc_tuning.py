@@ -162,8 +162,7 @@ def tune(
             sub.steady_state_sd_deg,
             sub.drift_rate_deg_s,
             sub.max_steady_state_deviation_deg,
-            metric_settings.weights,
-            metric_settings.unsettled_factor,
+            metric_settings,
         )
         table.loc[sub.index, "J5"] = j5
     summary = (

@@ -92,8 +92,7 @@ def five_index_table(table2: pd.DataFrame, settings: MetricSettings) -> pd.DataF
             t["steady_state_sd_deg"].astype(float),
             t["drift_rate_deg_s"].astype(float),
             t["max_steady_state_deviation_deg"].astype(float),
-            settings.weights,
-            settings.unsettled_factor,
+            settings,
         )
         idx = np.flatnonzero(ok)
         for i, j in zip(idx, J):

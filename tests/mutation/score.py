@@ -1,0 +1,141 @@
+"""Mutation score of a mutmut run, and the configuration of the CI subset.
+
+    python tests/mutation/score.py score [--min PERCENT]   # in the directory mutmut ran in
+    python tests/mutation/score.py ci-config pyproject.toml > build/mutation-ci/pyproject.toml
+
+The score is killed / (all - equivalent) per module and in total, where "killed" counts
+mutmut's ``killed`` and ``timeout`` outcomes; ``survived``, ``no tests``, ``suspicious``,
+``segfault`` and ``not checked`` all count against it. Equivalent mutants (a change no input
+in the code's domain can tell apart) are listed with their reason in
+``tests/mutation/equivalent.txt``, one per line: ``<mutant name> <reason>``. mutmut numbers
+the mutants of a function in source order, so an edit of a function renumbers its mutants:
+a listed name that no longer survives is reported as stale, and the run fails until the list
+is updated.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import re
+import subprocess
+import sys
+from collections import Counter, defaultdict
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+EQUIVALENT = HERE / "equivalent.txt"
+KILLED = {"killed", "timeout"}
+
+# The CI subset: modules whose own tests run in seconds, and those tests.
+CI_MODULES = ["src/hybridbalance/metrics.py", "src/hybridbalance/reference.py"]
+CI_TESTS = ["tests/test_metrics.py", "tests/test_reference.py", "tests/test_reference_checker.py"]
+
+
+def equivalents(path: Path = EQUIVALENT) -> dict[str, str]:
+    out = {}
+    for n, line in enumerate(path.read_text().splitlines(), 1):
+        line = line.strip()
+        if not line or line.startswith("#"):
+            continue
+        name, _, reason = line.partition(" ")
+        if not reason.strip():
+            raise SystemExit(f"{path}:{n}: mutant {name} has no reason")
+        out[name] = reason.strip()
+    return out
+
+
+def results(mutmut: str) -> dict[str, str]:
+    out = subprocess.run([mutmut, "results", "--all", "true"], capture_output=True, text=True, check=True).stdout
+    status = {}
+    for line in out.splitlines():
+        name, sep, st = line.strip().rpartition(": ")
+        if sep:
+            status[name] = st
+    if not status:
+        raise SystemExit("mutmut results lists no mutants: run `mutmut run` first")
+    return status
+
+
+def module_of(name: str) -> str:
+    return re.sub(r"\.x[_ǁ].*$", "", name)
+
+
+def score(args: argparse.Namespace) -> int:
+    status = results(args.mutmut)
+    eq = equivalents()
+    stale = sorted(n for n in eq if n in status and status[n] in KILLED)
+    per: dict[str, Counter] = defaultdict(Counter)
+    survivors = []
+    for name, st in sorted(status.items()):
+        mod = module_of(name)
+        if name in eq and st not in KILLED:
+            per[mod]["equivalent"] += 1
+        elif st in KILLED:
+            per[mod]["killed"] += 1
+        else:
+            per[mod]["not killed"] += 1
+            survivors.append((name, st))
+    total: Counter = sum(per.values(), Counter())
+    print("| module | mutants | equivalent | killed | not killed | score |")
+    print("|---|---:|---:|---:|---:|---:|")
+    for mod, c in [*sorted(per.items()), ("total", total)]:
+        n = sum(c.values())
+        denom = n - c["equivalent"]
+        pct = 100.0 * c["killed"] / denom if denom else 100.0
+        print(f"| {mod} | {n} | {c['equivalent']} | {c['killed']} | {c['not killed']} | {pct:.1f} % |")
+    if survivors:
+        print("\nnot killed:")
+        for name, st in survivors:
+            print(f"  {name}: {st}")
+    if stale:
+        print(f"\n{EQUIVALENT}: listed as equivalent but killed (renumbered?): {', '.join(stale)}", file=sys.stderr)
+    denom = sum(total.values()) - total["equivalent"]
+    pct = 100.0 * total["killed"] / denom if denom else 100.0
+    if args.min is not None and pct < args.min:
+        print(f"mutation score {pct:.1f} % is below {args.min} %", file=sys.stderr)
+        return 1
+    return 1 if stale else 0
+
+
+def ci_config(args: argparse.Namespace) -> int:
+    """The project's pyproject.toml with [tool.mutmut] narrowed to the CI subset."""
+    text = Path(args.pyproject).read_text()
+    head, sep, tail = text.partition("\n[tool.mutmut]\n")
+    if not sep:
+        raise SystemExit(f"{args.pyproject}: no [tool.mutmut] table")
+    # the table runs to the next table header
+    parts = re.split(r"(?m)^(?=\[)", tail, maxsplit=1)
+    body = parts[0]
+    rest = parts[1] if len(parts) > 1 else ""
+    lines, depth, dropping = [], 0, False
+    for ln in body.splitlines():  # drop the two keys, values spanning several lines included
+        if depth == 0:
+            dropping = bool(re.match(r"(only_mutate|pytest_add_cli_args_test_selection)\s*=", ln))
+        depth += ln.split("#")[0].count("[") - ln.split("#")[0].count("]")
+        if not dropping:
+            lines.append(ln)
+    lines += [
+        f"only_mutate = {json.dumps(CI_MODULES)}",
+        f"pytest_add_cli_args_test_selection = {json.dumps(['-m', 'not slow and not pipeline', *CI_TESTS])}",
+    ]
+    sys.stdout.write(head + sep + "\n".join(lines) + "\n\n" + rest)
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="cmd", required=True)
+    s = sub.add_parser("score", help="print the score table and the mutants not killed")
+    s.add_argument("--min", type=float, help="fail below this score (percent)")
+    s.add_argument("--mutmut", default="mutmut", help="the mutmut executable")
+    s.set_defaults(func=score)
+    c = sub.add_parser("ci-config", help="pyproject.toml narrowed to the CI subset, on stdout")
+    c.add_argument("pyproject")
+    c.set_defaults(func=ci_config)
+    args = p.parse_args(argv)
+    return args.func(args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
