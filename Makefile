@@ -4,7 +4,7 @@
 #   make test       same environment, then make lint (snakemake --lint, snakefmt --check, ruff check),
 #                   pytest (all of tests/), and the whole pipeline compared with tests/reference
 #                   (make reproduce-check)
-#   make test-fast  pytest without the `slow` and `pipeline` markers
+#   make test-fast  pytest without the `slow` and `pipeline` markers, on $(CORES) workers (pytest-xdist)
 #   make lock       regenerate environment.lock from pyproject.toml (needs the package registries)
 #   make reference  refresh the committed reference outputs that CI compares against
 #   make clean      remove the virtualenvs and caches (never results/ or paper_figures/)
@@ -73,8 +73,10 @@ test: lint
 	$(call run_pytest,tests/)
 	$(MAKE) reproduce-check
 
+# xdist here only: the pipeline tests of `make test` share session fixtures (one cold run of the
+# pipeline) that every worker would build again.
 test-fast: $(INSTALLED)
-	$(call run_pytest,-m "not slow and not pipeline" tests/)
+	$(call run_pytest,-n $(CORES) -m "not slow and not pipeline" tests/)
 
 lock: $(LOCK_BIN)/pip-compile
 	$(PIP_COMPILE) $(PIP_COMPILE_ARGS) --output-file environment.lock pyproject.toml
