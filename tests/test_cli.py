@@ -1,14 +1,17 @@
 """The command line end to end: every flag changes what it says it changes, config files merge,
 the settings do not depend on the working directory, and every kind of bad input exits with 2 and
-a message naming the key or file. The tests of the working directory, ingestion and bad files run
-``python -m hybridbalance`` in a subprocess; the others call its entry point in this process."""
+a message naming the key or file.
+
+The flag tests call the entry point (``hybridbalance.cli.main``) in this process, which saves an
+interpreter start-up per call; ``python -m hybridbalance`` runs in a subprocess only where the
+process is the point: one simulate run (compared with the in-process call, and from a directory
+without a config), one ingest run and one bad input's exit status."""
 
 from __future__ import annotations
 
 import contextlib
 import io
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -23,35 +26,34 @@ from hybridbalance.settings import Settings
 REPO = Path(__file__).resolve().parents[1]
 
 
-def run(args, cwd: Path, check_rc: int | None = 0, subprocess_: bool = False) -> subprocess.CompletedProcess:
-    """``python -m hybridbalance ARGS`` in ``cwd``: in a subprocess when ``subprocess_``, else the same
-    entry point (``hybridbalance.cli.main``) in this process, which saves the interpreter start-up."""
-    args = [str(a) for a in args]
-    if subprocess_:
-        r = subprocess.run(
-            [sys.executable, "-m", "hybridbalance", *args], cwd=cwd, capture_output=True, text=True, timeout=300
-        )
-    else:
-        from hybridbalance.cli import main
+def run(args, cwd: Path, check_rc: int | None = 0) -> subprocess.CompletedProcess:
+    """``hybridbalance.cli.main(ARGS)`` in ``cwd`` in this process: its output and its exit status
+    (the return value, or the code of a ``SystemExit`` such as argparse's)."""
+    from hybridbalance.cli import main
 
-        out, err, here = io.StringIO(), io.StringIO(), os.getcwd()
+    args = [str(a) for a in args]
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.chdir(cwd), contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
         try:
-            os.chdir(cwd)
-            with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-                rc = main(args)
-        finally:
-            os.chdir(here)
-        r = subprocess.CompletedProcess(args, rc, out.getvalue(), err.getvalue())
+            rc = main(args)
+        except SystemExit as exc:
+            rc = exc.code
+    r = subprocess.CompletedProcess(args, rc, out.getvalue(), err.getvalue())
     if check_rc is not None:
         assert r.returncode == check_rc, r.stdout[-2000:] + r.stderr[-3000:]
     return r
 
 
-def simulate(
-    tmp_path: Path, *args, cwd: Path | None = None, name: str = "traj", subprocess_: bool = False
-) -> tuple[dict, pd.DataFrame]:
+def run_process(args, cwd: Path) -> subprocess.CompletedProcess:
+    """``python -m hybridbalance ARGS`` in ``cwd``, a process of its own."""
+    return subprocess.run(
+        [sys.executable, "-m", "hybridbalance", *map(str, args)], cwd=cwd, capture_output=True, text=True, timeout=300
+    )
+
+
+def simulate(tmp_path: Path, *args, cwd: Path | None = None, name: str = "traj") -> tuple[dict, pd.DataFrame]:
     out = tmp_path / f"{name}.csv"
-    r = run(["simulate", *args, "--out", out], cwd=cwd or tmp_path, subprocess_=subprocess_)
+    r = run(["simulate", *args, "--out", out], cwd=cwd or tmp_path)
     return json.loads(r.stdout), pd.read_csv(out)
 
 
@@ -61,28 +63,49 @@ def _stable(summary: dict) -> dict:
     return {**summary, "statistics": stats}
 
 
+ENTRY_ARGS = ("--controller", "lqr", "--theta0-deg", "35", "--duration", "2")
+
+
+@pytest.fixture(scope="module")
+def process_run(tmp_path_factory) -> tuple[Path, dict, pd.DataFrame]:
+    """``python -m hybridbalance simulate`` in an empty directory, without a config: the directory,
+    the printed summary and the trajectory it wrote."""
+    elsewhere = tmp_path_factory.mktemp("elsewhere")
+    r = run_process(["simulate", *ENTRY_ARGS, "--out", "traj.csv"], cwd=elsewhere)
+    assert r.returncode == 0, r.stderr[-3000:]
+    return elsewhere, json.loads(r.stdout), pd.read_csv(elsewhere / "traj.csv")
+
+
+def test_the_process_prints_and_writes_what_the_entry_point_does(process_run, tmp_path):
+    """The same arguments in the same directory: the subprocess and the in-process call agree, so
+    the in-process flag tests below test what a user runs."""
+    cwd, summary, traj = process_run
+    same, same_traj = simulate(tmp_path, *ENTRY_ARGS, cwd=cwd)
+    assert _stable(summary) == _stable(same)
+    pd.testing.assert_frame_equal(traj, same_traj)
+    assert summary["outcome"] == "completed" and len(traj) == 101
+
+
+def test_no_config_equals_the_config_file_from_any_directory(process_run, tmp_path):
+    """The run from an empty directory without a config (a process of its own, so nothing of this
+    test process's state helps it) and from the repository with a file of every default
+    (config/config.yaml states those: tests/test_settings.py): the settings, the sample time among
+    them, do not depend on the working directory."""
+    _, a, ta = process_run
+    (tmp_path / "defaults.yaml").write_text(yaml.safe_dump(Settings().to_mapping()))
+    b, tb = simulate(tmp_path, *ENTRY_ARGS, "--config", tmp_path / "defaults.yaml", cwd=REPO, name="b")
+    assert a["sample_time"] == b["sample_time"] == 0.02
+    assert _stable(a) == _stable(b)
+    pd.testing.assert_frame_equal(ta, tb)
+
+
 def test_writes_the_trajectory_and_prints_metrics(tmp_path):
     summary, df = simulate(tmp_path, "--controller", "lqr", "--theta0-deg", "35", "--duration", "2")
     assert summary["outcome"] == "completed" and "settling_time_s" in summary["metrics"]
     assert list(df.columns[:8]) == ["t", "y", "theta", "ydot", "thetadot", "u", "mode", "force"]
     assert len(df) == 101 and abs(df["u"]).max() <= 80.0  # 2 s at the default 20 ms period
     assert df["theta"].iloc[0] == pytest.approx(np.radians(35.0))
-
-
-def test_no_config_equals_the_config_file_from_any_directory(tmp_path):
-    """The same run from an empty directory without a config and from the repository with a file of
-    every default (config/config.yaml states those: tests/test_settings.py): the settings, the
-    sample time among them, do not depend on the working directory."""
-    elsewhere = tmp_path / "elsewhere"
-    elsewhere.mkdir()
-    args = ("--controller", "lqr", "--theta0-deg", "35", "--duration", "2")
-    a, ta = simulate(tmp_path, *args, cwd=elsewhere, name="a", subprocess_=True)
-    (tmp_path / "defaults.yaml").write_text(yaml.safe_dump(Settings().to_mapping()))
-    b, tb = simulate(tmp_path, *args, "--config", tmp_path / "defaults.yaml", cwd=REPO, name="b", subprocess_=True)
-    assert a["sample_time"] == b["sample_time"] == 0.02
-    assert _stable(a) == _stable(b)
-    pd.testing.assert_frame_equal(ta, tb)
-    assert a["outcome"] == "completed"
+    assert set(df["mode"]) == {"lqr"}  # the default controller, the hybrid, starts in NMPC at 35 deg
 
 
 def test_config_files_merge_key_by_key(tmp_path):
@@ -212,7 +235,8 @@ def test_ingest_through_the_cli(tmp_path):
     ]
     item = {"path": "run.log", "label": "run", "delimiter": ",", "columns": columns, "on_error": "quarantine"}
     (tmp_path / "m.yaml").write_text(yaml.safe_dump({"logs": [item]}))
-    r = run(["ingest", "--manifest", "m.yaml", "--out", "out"], cwd=tmp_path, subprocess_=True)
+    r = run_process(["ingest", "--manifest", "m.yaml", "--out", "out"], cwd=tmp_path)
+    assert r.returncode == 0, r.stderr[-3000:]
     assert "run: read 5, kept 4, rejected 1" in r.stdout
     assert (tmp_path / "out" / "run.csv").is_file() and (tmp_path / "out" / "run.rejected.csv").is_file()
 
@@ -234,6 +258,19 @@ def test_bad_input_exits_2_naming_the_key_or_file(tmp_path, args, fragment):
     r = run(["simulate", "--controller", "lqr", "--duration", "0.1", *args], cwd=tmp_path, check_rc=2)
     assert r.stderr.startswith("error: ") and fragment in r.stderr, r.stderr
     assert "Traceback" not in r.stderr
+
+
+def test_bad_input_exits_2_from_the_process(tmp_path):
+    # the status the shell sees, through __main__'s SystemExit
+    r = run_process(["simulate", "--controller", "lqr", "--duration", "0.1", "--u-max", "-1"], cwd=tmp_path)
+    assert r.returncode == 2, r.stderr[-3000:]
+    assert r.stderr.startswith("error: ") and "simulation.u_max" in r.stderr and "Traceback" not in r.stderr
+    assert r.stdout == ""
+
+
+def test_unknown_choice_exits_2_naming_the_flag(tmp_path):
+    r = run(["simulate", "--controller", "pid"], cwd=tmp_path, check_rc=2)
+    assert "--controller" in r.stderr and "'pid'" in r.stderr
 
 
 def test_bad_yaml_and_bad_manifest_exit_2(tmp_path):
