@@ -262,6 +262,10 @@ def built() -> dict[str, list[str]]:
     return _probe({}, "registries")
 
 
+# Slow: one interpreter importing every script's modules (~8 s). The pipeline's import record
+# (tests/test_reruns.py) covers it for every rule's job; this keeps the stricter form (no registry
+# name given) and names the script.
+@pytest.mark.slow
 @pytest.mark.parametrize("script", SCRIPTS)
 def test_script_imports_within_its_closure(imported, script):
     # Importing builds nothing: the closure with no registry name must cover it already.

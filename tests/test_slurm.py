@@ -216,6 +216,7 @@ def slurm_cluster(tmp_path_factory):
         print(stop.stdout)
 
 
+@pytest.mark.pipeline  # a snakemake dry run (~4 s), no cluster
 def test_profile_is_accepted_by_snakemake(tmp_path):
     """The profile's keys are valid options of the installed Snakemake and plugin (dry run, no cluster)."""
     profile = yaml.safe_load((PROFILE / "config.yaml").read_text())
