@@ -25,4 +25,8 @@ def test_input_is_saturated(params):
     c = LQRController(params, u_max=10.0)
     u, info = c.make_step(0.0, np.array([0.0, 0.5, 0.0, 0.0]))
     assert abs(u) == pytest.approx(10.0) and info.mode == "lqr"
-    assert c.control_law(np.array([0.0, 0.5, 0.0, 0.0])) == pytest.approx(-(c.K @ [0, 0.5, 0, 0])[0])
+    import control
+
+    s = LQRSettings()  # the gain from python-control, not the controller's own K
+    K_ref = np.asarray(control.lqr(*linearise(params), np.diag(s.Q), np.atleast_2d(s.R))[0])
+    assert c.control_law(np.array([0.0, 0.5, 0.0, 0.0])) == pytest.approx(-(K_ref @ [0, 0.5, 0, 0])[0], rel=1e-8)

@@ -189,8 +189,10 @@ def test_exception_inside_casadi_is_an_outcome(monkeypatch):
     finally:
         monkeypatch.undo()
     assert info.fallback and info.status.startswith("exception")
-    assert abs(u) <= UMAX
-    assert c.statistics()["exceptions"] == 1 and c.statistics()["failures"] == 1
+    # no plan yet: the saturated LQR, as for a failed solve
+    assert u == pytest.approx(float(np.clip(-(lqr_gain(P) @ x0(10)).item(), -UMAX, UMAX)))
+    st = c.statistics()
+    assert st["exceptions"] == 1 and st["failures"] == 1 and st["fallback_lqr"] == 1
 
 
 def test_build_reads_config_and_rejects_unknown_keys():

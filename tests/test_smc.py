@@ -60,13 +60,15 @@ def test_reaching_law_holds_on_the_nonlinear_model(options):
     model.dynamics (not the controller's affine split)."""
     st = SMCSettings()
     smc = SMCController(P, 1e9, st, options)
+    c = sliding_surface(*linearise(P, options), st.surface_poles)  # the designed surface, not the controller's
     rng = np.random.default_rng(3)
     for _ in range(50):
         # |theta| < 0.6 rad: below the tuned surface's gain guard (36.2 deg), where the law is exact
         x = rng.uniform([-1, -0.6, -2, -2], [1, 0.6, 2, 2])
         u, s, guard = smc.control_law(x)
         assert not guard
-        sdot = float(smc.c @ dynamics(x, u, P, 0.0, options))
+        assert s == pytest.approx(float(c @ x), rel=1e-12, abs=1e-12)
+        sdot = float(c @ dynamics(x, u, P, 0.0, options))
         target = -st.switching_gain * max(-1.0, min(1.0, s / st.boundary_layer)) - st.proportional_gain * s
         assert sdot == pytest.approx(target, rel=1e-9, abs=1e-9)
 

@@ -35,7 +35,6 @@ def test_friction_cone_angle_puts_reaction_through_centre_of_mass(mu):
     cx = sum(b.mass * b.position.x for b in bodies) / m
     cy = sum(b.mass * b.position.y for b in bodies) / m
     assert cx / cy == pytest.approx(mu, rel=1e-6)  # contact point at the origin
-    assert 0 < th < math.pi / 2
 
 
 def test_friction_cone_angle_is_monotone_and_bounded():
@@ -52,7 +51,8 @@ def test_friction_case_runs_the_contact_plant_at_its_mu(mu, slips):
     rec = run_case(case, cfg)
     st = rec.statistics
     assert st["plant_mu"] == mu and st["plant_slip_threshold"] == ContactSettings().slip_threshold
-    assert rec.t[-1] == pytest.approx(2.0) or rec.failed
+    # the LQR stays up on either surface over the 2 s (at mu = 0.03 the wheels spin, ~30 m/s slip)
+    assert rec.outcome == "completed" and len(rec.t) == 101 and rec.t[-1] == pytest.approx(2.0)
     assert set(rec.extra) >= {"slip_speed", "slip_distance", "normal_force", "friction_ratio"}
     if slips:
         assert st["plant_slip_substeps"] > 0
