@@ -4,7 +4,7 @@
 #   make test       same environment, then make lint (snakemake --lint, snakefmt --check, ruff check),
 #                   pytest (all of tests/), and the whole pipeline compared with tests/reference
 #                   (make reproduce-check)
-#   make test-fast  pytest without the `slow` and `pipeline` markers
+#   make test-fast  pytest without the `slow` and `pipeline` markers, on $(CORES) workers (pytest-xdist)
 #   make mutation   mutation testing of the core modules (mutmut; long), then the score
 #   make mutation-ci  the fixed subset CI runs (a few minutes), failing below 90 %
 #   make lock       regenerate environment.lock from pyproject.toml (needs the package registries)
@@ -91,8 +91,10 @@ mutation-ci: $(INSTALLED)
 	cd $(MUTATION_CI) && $(CURDIR)/$(BIN)/mutmut run --max-children $(CORES)
 	cd $(MUTATION_CI) && $(CURDIR)/$(BIN)/python tests/mutation/score.py score --min 90 --mutmut $(CURDIR)/$(BIN)/mutmut
 
+# xdist here only: the pipeline tests of `make test` share session fixtures (one cold run of the
+# pipeline) that every worker would build again.
 test-fast: $(INSTALLED)
-	$(call run_pytest,-m "not slow and not pipeline" tests/)
+	$(call run_pytest,-n $(CORES) -m "not slow and not pipeline" tests/)
 
 lock: $(LOCK_BIN)/pip-compile
 	$(PIP_COMPILE) $(PIP_COMPILE_ARGS) --output-file environment.lock pyproject.toml
