@@ -2,8 +2,8 @@
 #
 #   make            create .venv from environment.lock, install the package, run `snakemake -c2`
 #   make test       same environment, then make lint (snakemake --lint, snakefmt --check, ruff check),
-#                   pytest (all of tests/), and the whole pipeline compared with tests/reference
-#                   (make reproduce-check)
+#                   pytest (all of tests/), the mutation score of a fixed subset (make mutation-ci),
+#                   and the whole pipeline compared with tests/reference (make reproduce-check)
 #   make test-fast  pytest without the `slow` and `pipeline` markers, on $(CORES) workers (pytest-xdist)
 #   make mutation   mutation testing of the core modules (mutmut; long), then the score
 #   make mutation-ci  the fixed subset CI runs (a few minutes), failing below 90 %
@@ -73,6 +73,7 @@ endef
 
 test: lint
 	$(call run_pytest,tests/)
+	$(MAKE) mutation-ci
 	$(MAKE) reproduce-check
 
 # Mutation testing ([tool.mutmut] in pyproject.toml): every core module against the fast suite; long
