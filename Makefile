@@ -5,7 +5,7 @@
 #                   pytest (all of tests/), the mutation score of a fixed subset (make mutation-ci),
 #                   and the whole pipeline compared with tests/reference (make reproduce-check)
 #   make test-fast  pytest without the `slow` and `pipeline` markers, on $(CORES) workers (pytest-xdist)
-#   make mutation   mutation testing of the core modules (mutmut; long), then the score
+#   make mutation   mutation testing of the core modules, group by group (mutmut), with the scores
 #   make mutation-ci  the fixed subset CI runs (a few minutes), failing below 90 %
 #   make lock       regenerate environment.lock from pyproject.toml (needs the package registries)
 #   make reference  refresh the committed reference outputs that CI compares against
@@ -39,7 +39,7 @@ PIP_COMPILE := CUSTOM_COMPILE_COMMAND="make lock" $(LOCK_BIN)/pip-compile \
 	--generate-hashes --extra test --all-build-deps --allow-unsafe --strip-extras \
 	--no-emit-index-url --no-emit-find-links --quiet
 
-.PHONY: all venv test test-fast lint lock lock-tools reference reproduce-check mutation mutation-ci clean
+.PHONY: all venv test test-fast lint lock lock-tools reference reproduce-check mutation mutation-ci mutation-group clean
 
 all: $(INSTALLED)
 	$(BIN)/snakemake -c$(CORES)
@@ -76,21 +76,26 @@ test: lint
 	$(MAKE) mutation-ci
 	$(MAKE) reproduce-check
 
-# Mutation testing ([tool.mutmut] in pyproject.toml): every core module against the fast suite; long
-# (hours on 2 cores); `mutmut results` / `mutmut show NAME` afterwards; reruns only changed functions.
+# Mutation testing ([tool.mutmut] in pyproject.toml lists every core module; a bare `mutmut run` runs
+# them all against the whole fast suite, hours on 2 cores). The targets run groups of modules, each
+# against its own test files (tests/mutation/score.py: GROUPS), in a copy of the tree whose
+# [tool.mutmut] is narrowed to the group; each fails below 90 % of its non-equivalent mutants killed.
+# Afterwards: cd build/mutation/GROUP && mutmut results / mutmut show NAME.
+MUTATION_GROUPS := ci model controllers plants config ingest claims
 mutation: $(INSTALLED)
-	$(BIN)/mutmut run --max-children $(CORES)
-	$(BIN)/python tests/mutation/score.py score --mutmut $(BIN)/mutmut
+	status=0; for g in $(MUTATION_GROUPS); do $(MAKE) --no-print-directory mutation-group GROUP=$$g || status=1; done; exit $$status
 
-# The fixed subset CI runs (tests/mutation/score.py: CI_MODULES against CI_TESTS), in a copy of the
-# tree whose [tool.mutmut] is narrowed to it; fails below 90 % of the non-equivalent mutants killed.
-MUTATION_CI := build/mutation-ci
+# The fixed subset CI runs: metrics and the reference checker (about 3 min).
 mutation-ci: $(INSTALLED)
-	rm -rf $(MUTATION_CI) && mkdir -p $(MUTATION_CI)
-	cp -r src tests config $(MUTATION_CI)/
-	$(BIN)/python tests/mutation/score.py ci-config pyproject.toml > $(MUTATION_CI)/pyproject.toml
-	cd $(MUTATION_CI) && $(CURDIR)/$(BIN)/mutmut run --max-children $(CORES)
-	cd $(MUTATION_CI) && $(CURDIR)/$(BIN)/python tests/mutation/score.py score --min 90 --mutmut $(CURDIR)/$(BIN)/mutmut
+	$(MAKE) --no-print-directory mutation-group GROUP=ci
+
+mutation-group: $(INSTALLED)
+	rm -rf build/mutation/$(GROUP) && mkdir -p build/mutation/$(GROUP)
+	cp -r src tests config build/mutation/$(GROUP)/
+	$(BIN)/python tests/mutation/score.py config $(GROUP) pyproject.toml > build/mutation/$(GROUP)/pyproject.toml
+	cd build/mutation/$(GROUP) && $(CURDIR)/$(BIN)/mutmut run --max-children $(CORES)
+	cd build/mutation/$(GROUP) && $(CURDIR)/$(BIN)/python tests/mutation/score.py score --min 90 \
+	  --mutmut $(CURDIR)/$(BIN)/mutmut
 
 # xdist here only: the pipeline tests of `make test` share session fixtures (one cold run of the
 # pipeline) that every worker would build again.

@@ -15,7 +15,7 @@ spec.loader.exec_module(score)
 
 def test_ci_config_narrows_only_the_subset_keys(capsys):
     full = tomllib.loads((REPO / "pyproject.toml").read_text())
-    assert score.main(["ci-config", str(REPO / "pyproject.toml")]) == 0
+    assert score.main(["config", "ci", str(REPO / "pyproject.toml")]) == 0
     ci = tomllib.loads(capsys.readouterr().out)
     assert ci["tool"]["mutmut"]["only_mutate"] == score.CI_MODULES
     assert ci["tool"]["mutmut"]["pytest_add_cli_args_test_selection"][-len(score.CI_TESTS) :] == score.CI_TESTS
@@ -29,10 +29,18 @@ def test_ci_config_narrows_only_the_subset_keys(capsys):
     assert {k: v for k, v in ci["tool"].items() if k != "mutmut"} == {
         k: v for k, v in full["tool"].items() if k != "mutmut"
     }
-    for path in [*score.CI_MODULES, *score.CI_TESTS]:
-        assert (REPO / path).is_file(), path
-    # the CI subset is part of the full run
-    assert set(score.CI_MODULES) <= set(full["tool"]["mutmut"]["only_mutate"])
+
+
+def test_every_group_names_existing_files_of_the_core():
+    core = tomllib.loads((REPO / "pyproject.toml").read_text())["tool"]["mutmut"]["only_mutate"]
+    for modules, tests in score.GROUPS.values():
+        for pattern in modules:
+            assert pattern in core, pattern
+            assert list(REPO.glob(pattern)), pattern
+        for path in tests:
+            assert (REPO / path).is_file(), path
+    # every core module is in some group
+    assert set(core) == {m for modules, _ in score.GROUPS.values() for m in modules}
 
 
 def test_module_of_a_mutant_name():

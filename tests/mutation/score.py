@@ -1,7 +1,7 @@
-"""Mutation score of a mutmut run, and the configuration of the CI subset.
+"""Mutation score of a mutmut run, and the configuration of each group of modules.
 
     python tests/mutation/score.py score [--min PERCENT]   # in the directory mutmut ran in
-    python tests/mutation/score.py ci-config pyproject.toml > build/mutation-ci/pyproject.toml
+    python tests/mutation/score.py config GROUP pyproject.toml > build/mutation/GROUP/pyproject.toml
 
 The score is killed / (all - equivalent) per module and in total, where "killed" counts
 mutmut's ``killed`` and ``timeout`` outcomes; ``survived``, ``no tests``, ``suspicious``,
@@ -27,9 +27,49 @@ HERE = Path(__file__).resolve().parent
 EQUIVALENT = HERE / "equivalent.txt"
 KILLED = {"killed", "timeout"}
 
-# The CI subset: modules whose own tests run in seconds, and those tests.
-CI_MODULES = ["src/hybridbalance/metrics.py", "src/hybridbalance/reference.py"]
-CI_TESTS = ["tests/test_metrics.py", "tests/test_reference.py", "tests/test_reference_checker.py"]
+# Groups of core modules, each with the test files that exercise it; `make mutation` runs every
+# group against its own tests (a mutant only another group's tests would kill counts as not killed,
+# so the score is a lower bound), `make mutation-ci` the group "ci", whose tests run in seconds.
+GROUPS: dict[str, tuple[list[str], list[str]]] = {
+    "ci": (
+        ["src/hybridbalance/metrics.py", "src/hybridbalance/reference.py"],
+        ["tests/test_metrics.py", "tests/test_reference.py", "tests/test_reference_checker.py"],
+    ),
+    "model": (
+        ["src/hybridbalance/model.py", "src/hybridbalance/discretisation.py"],
+        ["tests/test_model.py", "tests/test_discretisation.py", "tests/test_linearisation.py"],
+    ),
+    "controllers": (
+        ["src/hybridbalance/controllers/*"],
+        [
+            "tests/test_lqr.py",
+            "tests/test_hybrid.py",
+            "tests/test_smc.py",
+            "tests/test_nmpc.py",
+            "tests/test_nmpc_independent.py",
+        ],
+    ),
+    "plants": (
+        ["src/hybridbalance/plants/*", "src/hybridbalance/simulate.py", "src/hybridbalance/experiment.py"],
+        [
+            "tests/test_plants_ode.py",
+            "tests/test_contact.py",
+            "tests/test_simulate.py",
+            "tests/test_studies_cases.py",
+            "tests/test_cli.py",
+        ],
+    ),
+    "config": (
+        ["src/hybridbalance/config.py"],
+        ["tests/test_config.py", "tests/test_config_schema.py", "tests/test_settings.py", "tests/test_properties.py"],
+    ),
+    "ingest": (
+        ["src/hybridbalance/prototype/ingest.py", "src/hybridbalance/prototype/manifest.py"],
+        ["tests/test_prototype_ingest.py", "tests/test_properties.py"],
+    ),
+    "claims": (["src/hybridbalance/reproduction.py"], ["tests/test_claim_rules.py", "tests/test_reproduction.py"]),
+}
+CI_MODULES, CI_TESTS = GROUPS["ci"]
 
 
 def equivalents(path: Path = EQUIVALENT) -> dict[str, str]:
@@ -98,8 +138,9 @@ def score(args: argparse.Namespace) -> int:
     return 1 if stale else 0
 
 
-def ci_config(args: argparse.Namespace) -> int:
-    """The project's pyproject.toml with [tool.mutmut] narrowed to the CI subset."""
+def group_config(args: argparse.Namespace) -> int:
+    """The project's pyproject.toml with [tool.mutmut] narrowed to one group."""
+    modules, tests = GROUPS[args.group]
     text = Path(args.pyproject).read_text()
     head, sep, tail = text.partition("\n[tool.mutmut]\n")
     if not sep:
@@ -116,8 +157,8 @@ def ci_config(args: argparse.Namespace) -> int:
         if not dropping:
             lines.append(ln)
     lines += [
-        f"only_mutate = {json.dumps(CI_MODULES)}",
-        f"pytest_add_cli_args_test_selection = {json.dumps(['-m', 'not slow and not pipeline', *CI_TESTS])}",
+        f"only_mutate = {json.dumps(modules)}",
+        f"pytest_add_cli_args_test_selection = {json.dumps(['-m', 'not slow and not pipeline', *tests])}",
     ]
     sys.stdout.write(head + sep + "\n".join(lines) + "\n\n" + rest)
     return 0
@@ -130,9 +171,10 @@ def main(argv: list[str] | None = None) -> int:
     s.add_argument("--min", type=float, help="fail below this score (percent)")
     s.add_argument("--mutmut", default="mutmut", help="the mutmut executable")
     s.set_defaults(func=score)
-    c = sub.add_parser("ci-config", help="pyproject.toml narrowed to the CI subset, on stdout")
+    c = sub.add_parser("config", help="pyproject.toml narrowed to one group, on stdout")
+    c.add_argument("group", choices=sorted(GROUPS))
     c.add_argument("pyproject")
-    c.set_defaults(func=ci_config)
+    c.set_defaults(func=group_config)
     args = p.parse_args(argv)
     return args.func(args)
 
