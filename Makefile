@@ -91,7 +91,7 @@ mutation-ci: $(INSTALLED)
 
 mutation-group: $(INSTALLED)
 	rm -rf build/mutation/$(GROUP) && mkdir -p build/mutation/$(GROUP)
-	cp -r src tests config build/mutation/$(GROUP)/
+	cp -r src tests config workflow Snakefile README.md build/mutation/$(GROUP)/
 	$(BIN)/python tests/mutation/score.py config $(GROUP) pyproject.toml > build/mutation/$(GROUP)/pyproject.toml
 	cd build/mutation/$(GROUP) && $(CURDIR)/$(BIN)/mutmut run --max-children $(CORES)
 	cd build/mutation/$(GROUP) && $(CURDIR)/$(BIN)/python tests/mutation/score.py score --min 90 \

@@ -136,3 +136,21 @@ def test_residual_accepts_casadi_symbols():
     r = ca.Function("r", [x, xn], [hermite_simpson_residual(fa, x, 0.1, 0.2, xn, 0.05)])
     xv, xnv = np.array([0.3, -0.2]), np.array([0.29, -0.25])
     assert np.allclose(np.asarray(r(xv, xnv)).ravel(), hermite_simpson_residual(f_lin, xv, 0.1, 0.2, xnv, 0.05))
+
+
+def test_hermite_simpson_step_solves_its_defect_to_rounding_level():
+    from hybridbalance.model import Parameters, dynamics
+
+    p = Parameters()
+    f = lambda x, u: dynamics(x, u, p)  # noqa: E731
+    x0 = np.array([0.0, np.radians(45.0), 0.3, -0.5])
+    xn = hermite_simpson_step(f, x0, 80.0, -80.0, 0.05)
+    assert np.max(np.abs(hermite_simpson_residual(f, x0, 80.0, -80.0, xn, 0.05))) < 1e-13
+
+
+def test_hermite_simpson_step_raises_when_the_solve_fails():
+    def f(x, u):
+        return np.full_like(x, np.nan)
+
+    with pytest.raises(RuntimeError, match=r"^Hermite-Simpson step did not converge \(defect nan\): "):
+        hermite_simpson_step(f, np.zeros(2), 0.0, 0.0, 0.1)

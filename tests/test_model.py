@@ -150,3 +150,33 @@ def test_upright_is_an_unstable_equilibrium(params):
     assert np.allclose(dynamics(np.zeros(4), 0.0, params), 0.0)
     yd, thd = accelerations(0.1, 0.0, 0.0, 0.0, params)
     assert thd > 0 and yd < 0  # falls forward, axle pushed back
+
+
+def test_centre_of_mass_geometry(params):
+    p = params
+    assert centre_of_mass(np.array([0.3, 0.0, 0.0, 0.0]), p) == pytest.approx((0.3, p.r + p.L), rel=1e-12)
+    x, z = centre_of_mass(np.array([0.0, math.pi / 2, 0.0, 0.0]), p)
+    assert x == pytest.approx(p.L, rel=1e-12) and z == pytest.approx(p.r, rel=1e-12)
+    x, z = centre_of_mass(np.array([0.2, -math.radians(30), 0.5, 0.5]), p)
+    assert x - 0.2 == pytest.approx(-p.L / 2, rel=1e-12) and math.hypot(x - 0.2, z - p.r) == pytest.approx(p.L)
+
+
+@pytest.mark.parametrize("opt", OPTIONS)
+def test_vectorised_and_casadi_dynamics_equal_the_scalar_one(params, opt):
+    rng = np.random.default_rng(5)
+    X = rng.normal(scale=0.7, size=(3, 2, 4))
+    U = rng.normal(scale=30.0, size=(3, 2))
+    out = dynamics_vectorised(X, U, params, options=opt)  # force defaults to zero, as in dynamics
+    assert out.shape == (3, 2, 4)
+    assert dynamics_vectorised(X[0, 0], U[0, 0], params, options=opt).shape == (4,)
+    f = casadi_dynamics(params, opt)
+    fF = casadi_dynamics(params, opt, with_force=True)
+    assert (f.name_in(), f.name_out(), fF.name_in(), fF.name_out()) == (["x", "u"], ["xdot"], ["x", "u", "F"], ["xdot"])
+    for i in range(3):
+        for j in range(2):
+            ref = dynamics(X[i, j], U[i, j], params, options=opt)
+            np.testing.assert_allclose(out[i, j], ref, rtol=1e-12, atol=1e-12)
+            np.testing.assert_allclose(np.ravel(f(X[i, j], U[i, j])), ref, rtol=1e-12, atol=1e-12)
+            refF = dynamics(X[i, j], U[i, j], params, force=25.0, options=opt)
+            np.testing.assert_allclose(np.ravel(fF(X[i, j], U[i, j], 25.0)), refF, rtol=1e-12, atol=1e-12)
+            np.testing.assert_allclose(dynamics_vectorised(X[i, j], U[i, j], params, 25.0, opt), refF, rtol=1e-12)
