@@ -65,7 +65,12 @@ GROUPS: dict[str, tuple[list[str], list[str]]] = {
     ),
     "ingest": (
         ["src/hybridbalance/prototype/ingest.py", "src/hybridbalance/prototype/manifest.py"],
-        ["tests/test_prototype_ingest.py", "tests/test_properties.py"],
+        [
+            "tests/test_prototype_ingest.py",
+            "tests/test_prototype_twin.py",
+            "tests/test_prototype_external.py",
+            "tests/test_properties.py",
+        ],
     ),
     "claims": (["src/hybridbalance/reproduction.py"], ["tests/test_claim_rules.py", "tests/test_reproduction.py"]),
 }
