@@ -154,3 +154,14 @@ def test_hermite_simpson_step_raises_when_the_solve_fails():
 
     with pytest.raises(RuntimeError, match=r"^Hermite-Simpson step did not converge \(defect nan\): "):
         hermite_simpson_step(f, np.zeros(2), 0.0, 0.0, 0.1)
+
+
+def test_hermite_simpson_step_of_a_single_precision_state():
+    from hybridbalance.model import Parameters, dynamics
+
+    p = Parameters()
+    f = lambda x, u: dynamics(x, u, p)  # noqa: E731
+    x32 = np.array([0.1, np.radians(40.0), 0.3, -0.5], dtype=np.float32)
+    np.testing.assert_array_equal(
+        hermite_simpson_step(f, x32, 50.0, 20.0, 0.02), hermite_simpson_step(f, x32.astype(float), 50.0, 20.0, 0.02)
+    )

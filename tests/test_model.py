@@ -180,3 +180,22 @@ def test_vectorised_and_casadi_dynamics_equal_the_scalar_one(params, opt):
             refF = dynamics(X[i, j], U[i, j], params, force=25.0, options=opt)
             np.testing.assert_allclose(np.ravel(fF(X[i, j], U[i, j], 25.0)), refF, rtol=1e-12, atol=1e-12)
             np.testing.assert_allclose(dynamics_vectorised(X[i, j], U[i, j], params, 25.0, opt), refF, rtol=1e-12)
+
+
+def test_parameters_scaled_and_as_dict(params):
+    assert params.scaled() == params
+    s = params.scaled(mass_factor=1.5)
+    assert (s.m_b, s.m_h, s.L) == pytest.approx((1.5 * params.m_b, 1.5 * params.m_h, params.L))
+    assert params.scaled(length_factor=0.5).L == pytest.approx(0.5 * params.L)
+    d = params.as_dict()
+    assert d.pop("m_p") == pytest.approx(params.m_b + params.m_h)
+    assert Parameters(**d) == params
+
+
+def test_single_precision_states_are_computed_in_double_precision(params):
+    rng = np.random.default_rng(11)
+    X = rng.normal(scale=0.7, size=(5, 4)).astype(np.float32)
+    U = rng.normal(scale=30.0, size=5).astype(np.float32)
+    np.testing.assert_array_equal(
+        dynamics_vectorised(X, U, params), dynamics_vectorised(X.astype(float), U.astype(float), params)
+    )
