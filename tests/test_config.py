@@ -4,6 +4,7 @@ rejected with the key named, nested sections included."""
 from __future__ import annotations
 
 import math
+import re
 
 import pytest
 import yaml
@@ -16,6 +17,7 @@ from hybridbalance.config import (
     merge_mappings,
     reject_non_finite,
     settings_from_mapping,
+    validate_config,
 )
 from hybridbalance.errors import UserError
 from hybridbalance.prototype.manifest import IngestError
@@ -128,3 +130,108 @@ def test_missing_and_broken_files(tmp_path):
 def test_nmpc_settings_nested_section():
     s = Settings.from_mapping({"nmpc": {"fallback_lqr": {"R": 3.0}, "Q": [1, 2, 3, 4]}}).nmpc
     assert isinstance(s, NMPCSettings) and s.fallback_lqr == LQRSettings(R=3.0) and s.Q == (1.0, 2.0, 3.0, 4.0)
+
+
+@pytest.mark.parametrize(
+    "mapping, message",
+    [
+        ({"nmpc": {"jit": 1}}, "config: nmpc.jit: expected true/false, got 1"),
+        ({"nmpc": {"horizon": True}}, "config: nmpc.horizon: expected an integer, got True"),
+        ({"nmpc": {"horizon": 2.5}}, "config: nmpc.horizon: expected an integer, got 2.5"),
+        ({"nmpc": {"qpsol": 3}}, "config: nmpc.qpsol: expected a string, got 3"),
+        ({"nmpc": {"solver_options": 3}}, "config: nmpc.solver_options: expected a mapping, got 3"),
+        (
+            {"nmpc": {"solver_options": {"a": [1.0, float("inf")]}}},
+            "config: nmpc.solver_options: a[1]: inf is not a finite number",
+        ),
+        ({"lqr": {"Q": 3}}, "config: lqr.Q: expected a list, got 3"),
+        ({"lqr": {"Q": [1, 2, "a", 4]}}, "config: lqr.Q[2]: expected a finite number, got 'a'"),
+        ({"lqr": {"Q": [1, 2, 3]}}, "config: lqr.Q: expected 4 entries, got 3"),
+        (
+            {"prototype_twin": {"initial_tilts_deg": [1, "x"]}},
+            "config: prototype_twin.initial_tilts_deg[1]: expected a finite number, got 'x'",
+        ),
+        (
+            {"controller_model": {"body_reaction_torque": "yes"}},
+            "config: controller_model.body_reaction_torque: expected true/false, got 'yes'",
+        ),
+        ({"prototype": {"root": 3}}, "config: prototype.root: expected a string, got 3"),
+        (
+            {"nmpc": {"solver": "newton"}},
+            "config: nmpc.solver: expected one of ['ipopt', 'fatrop', 'sqpmethod', 'rti'], got 'newton'",
+        ),
+        ({"nmpc": 5}, "config: nmpc: expected a mapping (section), got 5"),
+        ({"nmpc": {"fallback_lqr": {"R": "x"}}}, "config: nmpc.fallback_lqr.R: expected a finite number, got 'x'"),
+        ({"nmpc": {"horizonn": 5}}, "config: nmpc: unknown key(s) ['horizonn']; allowed: "),
+        ({"simulatio": {}}, "config: (top level): unknown key(s) ['simulatio']; allowed: ['parameters', "),
+        ([1], "config: (top level): expected a mapping (section), got [1]"),
+    ],
+)
+def test_each_bad_value_is_named_exactly(mapping, message):
+    from hybridbalance.settings import Settings
+
+    with pytest.raises(ConfigError) as e:
+        Settings.from_mapping(mapping)
+    assert str(e.value).startswith(message), str(e.value)
+
+
+def test_optional_values_take_none_or_the_inner_type():
+    from hybridbalance.settings import Settings
+
+    s = Settings.from_mapping({"controller_model": {"body_reaction_torque": None}, "prototype": {"root": "logs"}})
+    assert s.controller_model.body_reaction_torque is None and s.prototype.root == "logs"
+    assert (
+        Settings.from_mapping(
+            {"controller_model": {"body_reaction_torque": True}}
+        ).controller_model.body_reaction_torque
+        is True
+    )
+    # a settings object where a section is expected is taken as it is
+    assert settings_from_mapping(type(s), {"nmpc": s.nmpc}, "").nmpc is s.nmpc
+
+
+def test_file_errors_name_the_files(tmp_path):
+    a = tmp_path / "a.yaml"
+    b = tmp_path / "b.yaml"
+    a.write_text("simulation:\n  u_max: 80.0\n")
+    b.write_text("simulation:\n  u_max: -1.0\n  duration: .nan\n")
+    with pytest.raises(ConfigError, match=rf"^{re.escape(str(b))}: simulation.duration: nan is not a finite number$"):
+        load_config([a, b])
+    b.write_text("simulation:\n  u_max: eighty\n")
+    with pytest.raises(ConfigError) as e:
+        load_config([a, b])  # validated by default
+    assert str(e.value) == f"{a} + {b}: 1 config error(s):\n  simulation.u_max: 'eighty' is not of type 'number'"
+    with pytest.raises(ConfigError, match=rf"^{re.escape(f'{a} + {b}')}: "):
+        load_settings([a, b])
+    assert load_config([a, b], validate=False)["simulation"]["u_max"] == "eighty"
+    b.write_text("- 1\n- 2\n")
+    with pytest.raises(ConfigError, match=rf"^{re.escape(str(b))}: top level must be a mapping, got list$"):
+        load_config(b)
+    assert load_settings(str(a)).simulation.u_max == 80.0 and load_settings() == load_settings([])
+
+
+def test_schema_errors_are_sorted_by_key_and_at_most_ten_are_listed():
+    bad = {"nmpc": {k: "x" for k in ("tol", "R", "horizon", "max_iter", "qp_max_iter", "terminal_weight")}}
+    bad["lqr"] = {"R": "x", "Q": "x"}
+    bad["simulation"] = {"u_max": "x", "duration": "x", "sample_time": "x"}
+    with pytest.raises(ConfigError) as e:
+        validate_config(bad, required=False)
+    head, *lines = str(e.value).split("\n")
+    assert head == "config: 11 config error(s):"
+    keys = [ln.split(":")[0].strip() for ln in lines]
+    assert len(keys) == 10 and keys == sorted(keys) and keys[0] == "lqr.Q"
+    with pytest.raises(ConfigError, match=r"^config: \(top level\): nan is not a finite number$"):
+        reject_non_finite(float("nan"))
+    with pytest.raises(ConfigError, match=r"^config: a\[0\].b: inf is not a finite number$"):
+        validate_config({"a": [{"b": float("inf")}]}, required=False)
+
+
+def test_merging_copies_nested_mappings():
+    base = {"a": {"b": {"c": 1}}, "x": 1}
+    out = merge_mappings(base, {"y": {"z": 2}})
+    out["a"]["b"]["c"] = 99
+    assert base["a"]["b"]["c"] == 1
+    override = {"y": {"z": 2}}
+    out = merge_mappings(base, override)
+    out["y"]["z"] = 3
+    assert override["y"]["z"] == 2

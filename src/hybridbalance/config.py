@@ -192,7 +192,7 @@ def settings_from_mapping(cls: type[T], mapping: Mapping[str, Any] | None, where
     raise :class:`ConfigError` naming ``where.key``.
     """
     if mapping is not None and not isinstance(mapping, Mapping):
-        raise ConfigError(f"{where}: expected a mapping (section), got {mapping!r}")
+        raise ConfigError(f"{where or '(top level)'}: expected a mapping (section), got {mapping!r}")
     mapping = dict(mapping or {})
     hints = typing.get_type_hints(cls)
     names = [f.name for f in dataclasses.fields(cls) if f.init]
