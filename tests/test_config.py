@@ -11,6 +11,7 @@ import yaml
 
 from hybridbalance.config import (
     ConfigError,
+    as_settings,
     canonical,
     load_config,
     load_settings,
@@ -208,6 +209,13 @@ def test_file_errors_name_the_files(tmp_path):
     with pytest.raises(ConfigError, match=rf"^{re.escape(str(b))}: top level must be a mapping, got list$"):
         load_config(b)
     assert load_settings(str(a)).simulation.u_max == 80.0 and load_settings() == load_settings([])
+    # valid for the schema, not for the settings' own cross-field check: named by the files too
+    b.write_text("hybrid:\n  adaptive_rho_range: [1.5, 1.2]\n")
+    with pytest.raises(ConfigError) as e:
+        load_settings([a, b])
+    assert str(e.value) == f"{a} + {b}: hybrid: hybrid.adaptive_rho_range must satisfy 0 < low <= high, got (1.5, 1.2)"
+    with pytest.raises(ConfigError, match=r"^config: hybrid: hybrid.adaptive_rho_range"):
+        as_settings({"hybrid": {"adaptive_rho_range": [1.5, 1.2]}})
 
 
 def test_schema_errors_are_sorted_by_key_and_at_most_ten_are_listed():
