@@ -280,3 +280,20 @@ def test_bad_yaml_and_bad_manifest_exit_2(tmp_path):
     (tmp_path / "m.yaml").write_text("version: 1\nlogs: 3\n")
     r = run(["ingest", "--manifest", "m.yaml", "--out", "o"], cwd=tmp_path, check_rc=2)
     assert r.stderr.startswith("error: ") and "m.yaml" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_ingest_stops_at_a_bad_line_naming_file_and_line_and_root_moves_the_logs(tmp_path):
+    columns = [{"field": "time", "unit": "ms"}, {"field": "pitch", "unit": "deg"}]
+    item = {"path": "run.log", "label": "run", "delimiter": ",", "columns": columns, "on_error": "stop"}
+    (tmp_path / "m.yaml").write_text(yaml.safe_dump({"logs": [item]}))
+    logs = tmp_path / "logs"
+    logs.mkdir()
+    (logs / "run.log").write_text("0,10.0\n5,9.0\n10,8.0\n15,oops\n20,6.0\n")
+    r = run(["ingest", "--manifest", "m.yaml", "--out", "o", "--root", "logs"], cwd=tmp_path, check_rc=2)
+    assert r.stderr.startswith("error: ") and "run.log:4" in r.stderr and "non-numeric token" in r.stderr, r.stderr
+    assert not (tmp_path / "o" / "run.csv").exists()
+    (logs / "run.log").write_text("0,10.0\n5,9.0\n10,8.0\n15,7.0\n")
+    r = run(["ingest", "--manifest", "m.yaml", "--out", "o", "--root", "logs"], cwd=tmp_path)
+    assert r.stdout.startswith("run: read 4, kept 4, rejected 0, median period 5.000 ms, gaps 0"), r.stdout
+    r = run(["ingest", "--manifest", "m.yaml", "--out", "o"], cwd=tmp_path, check_rc=2)  # no run.log beside m.yaml
+    assert "run.log" in r.stderr

@@ -12,10 +12,8 @@ import yaml
 
 from hybridbalance.metrics import performance_indices
 from hybridbalance.prototype.ingest import (
-    add_ingest_arguments,
     ingest_log,
     period_statistics,
-    run_ingest,
     write_outputs,
 )
 from hybridbalance.prototype.manifest import IngestError, load_manifest, parse_manifest
@@ -209,19 +207,3 @@ def test_period_statistics_gaps_and_jitter():
     assert sp["gaps"][0]["length_s"] == pytest.approx(0.0075)
     assert sp["jitter_sd_s"] == pytest.approx(0.0, abs=1e-12)  # the gap is not jitter
     assert sp["gap_threshold_s"] == pytest.approx(0.006)
-
-
-def test_run_ingest_exit_status(tmp_path, capsys):
-    import argparse
-
-    parser = add_ingest_arguments(argparse.ArgumentParser())
-    m = write_manifest(tmp_path, GOOD)
-    assert run_ingest(parser.parse_args(["--manifest", str(m), "--out", str(tmp_path / "o")])) == 0
-    assert (tmp_path / "o" / "run.csv").is_file() and (tmp_path / "o" / "run.rejected.csv").is_file()
-    m = write_manifest(tmp_path, GOOD[:2] + ["oops"] + GOOD[2:])
-    with pytest.raises(IngestError, match="run.log:3"):
-        run_ingest(parser.parse_args(["--manifest", str(m), "--out", str(tmp_path / "o2")]))
-    from hybridbalance.cli import main
-
-    assert main(["ingest", "--manifest", str(m), "--out", str(tmp_path / "o3")]) == 2
-    assert "error: " in capsys.readouterr().err

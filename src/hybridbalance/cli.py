@@ -138,13 +138,15 @@ def cli_overrides(args: argparse.Namespace) -> dict[str, Any]:
 
 def _run_simulate(args: argparse.Namespace) -> int:
     from hybridbalance.config import load_config, merge_mappings, validate_config
-    from hybridbalance.experiment import Case, run_case, run_indices
     from hybridbalance.settings import Settings
 
     cfg = load_config(args.config) if args.config else {}
     cfg = merge_mappings(cfg, cli_overrides(args))
     validate_config(cfg, where="command line", required=False)
     settings = Settings.from_mapping(cfg, " + ".join(map(str, args.config)) or "command line")
+    # the closed loop (SciPy, and CasADi for the NMPC) is loaded only once the input is valid
+    from hybridbalance.experiment import Case, run_case, run_indices
+
     case = Case(
         controller=args.controller,
         theta0_deg=args.theta0_deg,
@@ -178,11 +180,24 @@ def _run_simulate(args: argparse.Namespace) -> int:
 
 
 def _add_ingest(sub) -> None:
-    from hybridbalance.prototype.ingest import add_ingest_arguments, run_ingest
-
     p = sub.add_parser("ingest", help="ingest prototype logs listed in a manifest")
-    add_ingest_arguments(p)
-    p.set_defaults(func=run_ingest)
+    p.add_argument("--manifest", required=True, help="manifest YAML (see hybridbalance.prototype.manifest)")
+    p.add_argument("--out", required=True, help="output folder for <label>.csv/.report.json/.rejected.csv")
+    p.add_argument("--root", default=None, help="override the manifest's root folder for log paths")
+    p.set_defaults(func=_run_ingest)
+
+
+def _run_ingest(args: argparse.Namespace) -> int:
+    """One line per log; an IngestError propagates to :func:`main` (exit 2)."""
+    from hybridbalance.prototype.ingest import ingest_manifest
+
+    for r in ingest_manifest(args.manifest, args.out, root=args.root):
+        rep = r.report
+        print(
+            f"{rep['label']}: read {rep['rows_read']}, kept {rep['rows_kept']}, rejected {rep['rows_rejected']}, "
+            f"median period {rep['sample_period']['median_s'] * 1e3:.3f} ms, gaps {rep['sample_period']['n_gaps']}"
+        )
+    return 0
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -27,7 +27,6 @@ periods (robust to gaps). Recovery metrics come from
 
 from __future__ import annotations
 
-import argparse
 import csv
 import json
 import math
@@ -49,8 +48,6 @@ __all__ = [
     "ingest_manifest",
     "period_statistics",
     "write_outputs",
-    "add_ingest_arguments",
-    "run_ingest",
     "GAP_FACTOR",
     "fig6_metrics",
 ]
@@ -328,27 +325,6 @@ def ingest_manifest(
         write_outputs(res, out_dir)
         results.append(res)
     return results
-
-
-def add_ingest_arguments(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
-    """Arguments of ``python -m hybridbalance ingest``."""
-    parser.add_argument("--manifest", required=True, help="manifest YAML (see hybridbalance.prototype.manifest)")
-    parser.add_argument("--out", required=True, help="output folder for <label>.csv/.report.json/.rejected.csv")
-    parser.add_argument("--root", default=None, help="override the manifest's root folder for log paths")
-    return parser
-
-
-def run_ingest(args: argparse.Namespace) -> int:
-    """Run the ingestion and print one line per log; an :class:`IngestError` propagates (the CLI
-    reports it as a user error, exit code 2)."""
-    results = ingest_manifest(args.manifest, args.out, root=args.root)
-    for r in results:
-        rep = r.report
-        print(
-            f"{rep['label']}: read {rep['rows_read']}, kept {rep['rows_kept']}, rejected {rep['rows_rejected']}, "
-            f"median period {rep['sample_period']['median_s'] * 1e3:.3f} ms, gaps {rep['sample_period']['n_gaps']}"
-        )
-    return 0
 
 
 def fig6_metrics(canonical_tables) -> pd.DataFrame:
