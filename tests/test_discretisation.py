@@ -138,11 +138,10 @@ def test_residual_accepts_casadi_symbols():
     assert np.allclose(np.asarray(r(xv, xnv)).ravel(), hermite_simpson_residual(f_lin, xv, 0.1, 0.2, xnv, 0.05))
 
 
-def test_hermite_simpson_step_solves_its_defect_to_rounding_level():
-    from hybridbalance.model import Parameters, dynamics
+def test_hermite_simpson_step_solves_its_defect_to_rounding_level(params):
+    from hybridbalance.model import dynamics
 
-    p = Parameters()
-    f = lambda x, u: dynamics(x, u, p)  # noqa: E731
+    f = lambda x, u: dynamics(x, u, params)  # noqa: E731
     x0 = np.array([0.0, np.radians(45.0), 0.3, -0.5])
     xn = hermite_simpson_step(f, x0, 80.0, -80.0, 0.05)
     assert np.max(np.abs(hermite_simpson_residual(f, x0, 80.0, -80.0, xn, 0.05))) < 1e-13
@@ -156,11 +155,10 @@ def test_hermite_simpson_step_raises_when_the_solve_fails():
         hermite_simpson_step(f, np.zeros(2), 0.0, 0.0, 0.1)
 
 
-def test_hermite_simpson_step_of_a_single_precision_state():
-    from hybridbalance.model import Parameters, dynamics
+def test_hermite_simpson_step_of_a_single_precision_state(params):
+    from hybridbalance.model import dynamics
 
-    p = Parameters()
-    f = lambda x, u: dynamics(x, u, p)  # noqa: E731
+    f = lambda x, u: dynamics(x, u, params)  # noqa: E731
     x32 = np.array([0.1, np.radians(40.0), 0.3, -0.5], dtype=np.float32)
     np.testing.assert_array_equal(
         hermite_simpson_step(f, x32, 50.0, 20.0, 0.02), hermite_simpson_step(f, x32.astype(float), 50.0, 20.0, 0.02)

@@ -154,8 +154,6 @@ def test_five_index_cost_normalisation_properties():
     assert J[0] == pytest.approx(0.18) and J[1] == 0.0  # only the settling column differs
     with pytest.raises(ValueError, match="^all index columns must have the same length$"):
         five_index_cost([1.0], [1.0, 2.0], [1.0], [1.0], [1.0])
-    with pytest.raises(ValueError, match="^need 5 weights, got 4$"):
-        five_index_cost([1.0], [1.0], [1.0], [1.0], [1.0], MetricSettings(weights=(0.25, 0.25, 0.25, 0.25)))
 
 
 def test_unsettled_candidates_get_the_settings_factor_times_the_largest_settled_time():

@@ -147,3 +147,15 @@ def test_no_literal_fallbacks_on_config_sections_under_src():
 def test_the_fallback_scan_finds_a_planted_fallback():
     tree = ast.parse('dt = sim.get("sample_time", 0.01)\nx = cfg.get("hybrid", {}).get("theta_sw", 0.1)\n')
     assert [line for line, _ in _config_get_fallbacks(tree)] == [1, 2, 2]  # both gets of line 2
+
+
+def test_metric_settings_need_five_nonnegative_weights_and_a_factor_of_at_least_one():
+    from hybridbalance.settings import MetricSettings
+
+    with pytest.raises(ValueError, match="^metrics: need 5 weights, got 4$"):
+        MetricSettings(weights=(0.25, 0.25, 0.25, 0.25))
+    with pytest.raises(ValueError, match="^metrics: unsettled_factor >= 1, weights >= 0$"):
+        MetricSettings(weights=(0.5, 0.5, 0.25, 0.0, -0.25))
+    with pytest.raises(ValueError, match="^metrics: unsettled_factor >= 1, weights >= 0$"):
+        MetricSettings(unsettled_factor=0.99)
+    assert MetricSettings(unsettled_factor=1.0, weights=(0.0,) * 5).unsettled_factor == 1.0

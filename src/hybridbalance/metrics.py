@@ -167,8 +167,8 @@ def five_index_cost(
     Each index is min-max normalised over the candidate set (Eq. 41); drift enters as
     ``|d_r|``, weighted by ``settings.weights``. A candidate that never settled (``None``)
     is given ``settings.unsettled_factor`` times the largest settled time (with that rule
-    the paper's Table 2 gives its Table 3 to within 2e-4). If no candidate settled, the settling-time column carries
-    no information and normalises to 0.
+    the paper's Table 2 gives its Table 3 to within 2e-4). If no candidate settled, the
+    settling-time column carries no information and normalises to 0.
     """
     ts_list = list(settling_times)
     settled = [v for v in ts_list if v is not None]
@@ -184,6 +184,4 @@ def five_index_cost(
     n = ts.size
     if any(c.size != n for c in cols):
         raise ValueError("all index columns must have the same length")
-    if len(settings.weights) != 5:
-        raise ValueError(f"need 5 weights, got {len(settings.weights)}")
     return sum(w * _min_max(c) for w, c in zip(settings.weights, cols))

@@ -160,6 +160,7 @@ class MetricSettings:
             0 < self.tolerance_fraction <= 1 and 0 < self.steady_state_fraction <= 1,
             "metrics: tolerance_fraction and steady_state_fraction must be in (0, 1]",
         )
+        _check(len(self.weights) == 5, f"metrics: need 5 weights, got {len(self.weights)}")
         _check(self.unsettled_factor >= 1 and min(self.weights) >= 0, "metrics: unsettled_factor >= 1, weights >= 0")
 
 
