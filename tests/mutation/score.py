@@ -20,6 +20,7 @@ import json
 import re
 import subprocess
 import sys
+import tomllib
 from collections import Counter, defaultdict
 from pathlib import Path
 
@@ -144,28 +145,21 @@ def score(args: argparse.Namespace) -> int:
 
 
 def group_config(args: argparse.Namespace) -> int:
-    """The project's pyproject.toml with [tool.mutmut] narrowed to one group."""
+    """The project's pyproject.toml with [tool.mutmut] narrowed to one group: the table is read
+    with tomllib, its two keys replaced, and written back last (JSON strings, lists and booleans
+    are valid TOML values)."""
     modules, tests = GROUPS[args.group]
     text = Path(args.pyproject).read_text()
-    head, sep, tail = text.partition("\n[tool.mutmut]\n")
-    if not sep:
+    table = tomllib.loads(text).get("tool", {}).get("mutmut")
+    if table is None:
         raise SystemExit(f"{args.pyproject}: no [tool.mutmut] table")
-    # the table runs to the next table header
-    parts = re.split(r"(?m)^(?=\[)", tail, maxsplit=1)
-    body = parts[0]
-    rest = parts[1] if len(parts) > 1 else ""
-    lines, depth, dropping = [], 0, False
-    for ln in body.splitlines():  # drop the two keys, values spanning several lines included
-        if depth == 0:
-            dropping = bool(re.match(r"(only_mutate|pytest_add_cli_args_test_selection)\s*=", ln))
-        depth += ln.split("#")[0].count("[") - ln.split("#")[0].count("]")
-        if not dropping:
-            lines.append(ln)
-    lines += [
-        f"only_mutate = {json.dumps(modules)}",
-        f"pytest_add_cli_args_test_selection = {json.dumps(['-m', 'not slow and not pipeline', *tests])}",
-    ]
-    sys.stdout.write(head + sep + "\n".join(lines) + "\n\n" + rest)
+    table |= {
+        "only_mutate": modules,
+        "pytest_add_cli_args_test_selection": ["-m", "not slow and not pipeline", *tests],
+    }
+    others = [c for c in re.split(r"(?m)^(?=\[)", text) if not c.startswith("[tool.mutmut]")]
+    body = "".join(f"{key} = {json.dumps(value)}\n" for key, value in table.items())
+    sys.stdout.write("".join(others).rstrip("\n") + "\n\n[tool.mutmut]\n" + body)
     return 0
 
 
