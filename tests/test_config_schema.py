@@ -94,3 +94,12 @@ def test_every_schema_key_is_described_with_bounds():
                 assert {"maximum", "exclusiveMaximum"} & set(v), f"{where}.{k}: no upper bound"
 
     check(SCHEMA, "config")
+
+
+@pytest.mark.parametrize("required", [True, False])
+def test_the_schema_parsed_with_libyaml_equals_the_pure_python_parse(required):
+    from hybridbalance.config import SCHEMA_PATH, _schema, _without_required
+
+    expected = yaml.load(Path(SCHEMA_PATH).read_text(), Loader=yaml.SafeLoader)
+    assert _schema(str(SCHEMA_PATH), required) == (expected if required else _without_required(expected))
+    assert "required" in str(expected) and ("'required'" in str(_schema(str(SCHEMA_PATH), required))) == required

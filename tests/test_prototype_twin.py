@@ -72,12 +72,19 @@ def test_twin_is_seeded_and_quantised():
         assert len(f) == 7 and all(-32768 <= int(v) <= 32767 for v in f[2:5]) and abs(int(f[6])) <= 7200
 
 
-def test_twin_logs_ingest_with_the_default_manifest(tmp_path):
-    cfg = {"prototype_twin": {"controller": "lqr", "duration": 2.0}}
-    paths = write_twin_logs(tmp_path / "twin", cfg)
+@pytest.fixture(scope="module")
+def twin_tables(tmp_path_factory) -> tuple[list[Path], list]:
+    """Twin logs from 25, 30 and 35 deg (2 s each) ingested with the default manifest: the
+    canonical tables and the ingest results."""
+    tmp = tmp_path_factory.mktemp("twin")
+    paths = write_twin_logs(tmp / "twin", {"prototype_twin": {"controller": "lqr", "duration": 2.0}})
     assert [p.name for p in paths] == ["twin_25deg.log", "twin_30deg.log", "twin_35deg.log"]
-    m = load_manifest(REPO / "config" / "prototype_logs.yaml", root=tmp_path / "twin")
-    results = ingest_manifest(m, tmp_path / "out")
+    results = ingest_manifest(load_manifest(REPO / "config" / "prototype_logs.yaml", root=tmp / "twin"), tmp / "out")
+    return [tmp / "out" / f"twin_{d}deg.csv" for d in (25, 30, 35)], results
+
+
+def test_twin_logs_ingest_with_the_default_manifest(twin_tables):
+    tables, results = twin_tables
     for res, deg in zip(results, (25, 30, 35)):
         r = res.report
         assert r["source"] == TWIN_SOURCE and r["initial_tilt_deg"] == deg
@@ -86,14 +93,16 @@ def test_twin_logs_ingest_with_the_default_manifest(tmp_path):
         # re-running the board's filter on the logged counts reproduces its printed angle (0.01 deg print)
         assert r["estimate"]["rms_vs_logged_deg"] < 0.1
         assert r["metrics"]["maximum_angle_deg"] > deg - 5
-    table = fig6_metrics([tmp_path / "out" / f"twin_{d}deg.csv" for d in (25, 30, 35)])
+    table = fig6_metrics(tables)
     assert table["source"].eq(TWIN_SOURCE).all() and list(table["initial_tilt_deg"]) == [25, 30, 35]
     assert not table.isna().any().any()
+
+
+@pytest.mark.slow  # matplotlib renders a PDF and a PNG (about 2 s); the pipeline's fig6 rule does the same
+def test_fig6_of_the_twin_tables_names_the_twin_in_its_title(twin_tables, tmp_path):
     from hybridbalance.figures.fig6_prototype import plot_fig6
 
-    title = plot_fig6(
-        [tmp_path / "out" / f"twin_{d}deg.csv" for d in (25, 30, 35)], tmp_path / "f.pdf", tmp_path / "f.png"
-    )
+    title = plot_fig6(twin_tables[0], tmp_path / "f.pdf", tmp_path / "f.png")
     assert TWIN_SOURCE in title and (tmp_path / "f.pdf").stat().st_size > 0 and (tmp_path / "f.png").stat().st_size > 0
 
 
