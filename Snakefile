@@ -20,6 +20,7 @@ include: "workflow/rules/friction.smk"
 include: "workflow/rules/prototype.smk"
 include: "workflow/rules/robustness.smk"
 include: "workflow/rules/report.smk"
+include: "workflow/rules/forensics.smk"
 
 
 rule all:
@@ -27,3 +28,10 @@ rule all:
     input:
         all_artifacts(),
         robustness_artifacts(),
+
+
+# Not part of the default target: `snakemake -c2 forensics` (workflow/rules/forensics.smk).
+rule forensics:
+    input:
+        "results/forensics/time_optimal_bounds.csv",
+        "results/forensics/time_optimal_claims.csv",

@@ -150,6 +150,13 @@ studies:
     check_controller: nmpc
     check_u_max: 80.0     # N m
     check_step_deg: 10.0  # deg
+  time_optimal:      # TimeOptimalSettings: least time under the torque bound alone (a lower bound)
+    initial_angles_deg: [15.0, 25.0, 35.0, 40.0, 45.0]  # deg, at rest (Tables 5 and 6)
+    u_max_values: [40.0, 80.0, 120.0, 200.0, 1000.0]  # N m per wheel; 1000 = effectively unbounded
+    intervals: 100        # control intervals of the free horizon (half of them: the error column)
+    rk4_substeps: 4
+    max_pitch_deg: 90.0   # deg
+    max_time: 20.0        # s
   montecarlo:        # MonteCarloSettings: occupant mass, friction, sensor noise, pulse
     n_samples: 40
     n_chunks: 2

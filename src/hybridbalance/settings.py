@@ -721,6 +721,47 @@ class MonteCarloSettings:
 
 
 @dataclass(frozen=True)
+class TimeOptimalSettings:
+    """Physical-limit certificate: the least time the paper's model needs, under the torque bound
+    alone, to first enter the settling band and to arrive upright at rest
+    (``studies.time_optimal``, :mod:`hybridbalance.studies.time_optimal`)."""
+
+    initial_angles_deg: tuple[float, ...] = (15.0, 25.0, 35.0, 40.0, 45.0)
+    """Initial pitch angles, released at rest (deg): those of every settling time the paper claims
+    with its angle (Table 5: 35-45 deg, Table 6: 15-35 deg)."""
+    u_max_values: tuple[float, ...] = (40.0, 80.0, 120.0, 200.0, 1000.0)
+    """Torque bounds (N m per wheel): the default 80 bracketed, and 1000, more than ten times what
+    the LQR asks from 35 deg (about 82 N m), as the effectively unbounded case."""
+    intervals: int = 100
+    """Control intervals of the free-final-time problem (-): the input is constant on each of the
+    ``intervals`` equal parts of the free horizon. The same problem at half the intervals gives the
+    discretisation error column; 100 puts it below 1e-4 s at 35-45 deg and 80 N m."""
+    rk4_substeps: int = 4
+    """RK4 steps per control interval (-); checked against an adaptive integrator of the scalar
+    model (a test)."""
+    max_pitch_deg: float = 90.0
+    """Path bound on |theta| (deg): a body past 90 deg lies on the ground. The real chair touches
+    the ground earlier, so this bound only makes the certificate weaker (lower), never invalid."""
+    max_time: float = 20.0
+    """Upper bound on the free final time and on any claimed settling time it is compared with (s)."""
+
+    def __post_init__(self) -> None:
+        _check(
+            bool(self.initial_angles_deg) and all(0 < a < 90 for a in self.initial_angles_deg),
+            "studies.time_optimal.initial_angles_deg: need angles in (0, 90) deg",
+        )
+        _check(bool(self.u_max_values) and min(self.u_max_values) > 0, "studies.time_optimal.u_max_values must be > 0")
+        _check(
+            self.intervals >= 4 and self.intervals % 2 == 0 and self.rk4_substeps >= 1,
+            "studies.time_optimal: intervals must be even and >= 4, rk4_substeps >= 1",
+        )
+        _check(
+            0 < self.max_pitch_deg <= 180 and self.max_time > 0,
+            "studies.time_optimal: need 0 < max_pitch_deg <= 180 and max_time > 0",
+        )
+
+
+@dataclass(frozen=True)
 class StudiesSettings:
     """One section per study (config section ``studies``)."""
 
@@ -735,6 +776,7 @@ class StudiesSettings:
     friction: FrictionSettings = field(default_factory=FrictionSettings)
     recoverable: RecoverableSettings = field(default_factory=RecoverableSettings)
     montecarlo: MonteCarloSettings = field(default_factory=MonteCarloSettings)
+    time_optimal: TimeOptimalSettings = field(default_factory=TimeOptimalSettings)
 
 
 @dataclass(frozen=True)

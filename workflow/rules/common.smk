@@ -401,3 +401,24 @@ def robustness_artifacts():
         "results/tables/montecarlo_settling.csv",
         *figure("fig_montecarlo_robustness"),
     ]
+
+
+# Forensic reproduction (workflow/rules/forensics.smk): the physical-limit certificate.
+TIME_OPTIMAL_KEYS = [
+    "parameters",
+    "model",
+    "metrics.tolerance_fraction",
+    "studies.time_optimal.intervals",
+    "studies.time_optimal.rk4_substeps",
+    "studies.time_optimal.max_pitch_deg",
+    "studies.time_optimal.max_time",
+]
+
+
+def time_optimal_jobs():
+    s = STUDIES["time_optimal"]
+    return [
+        f"results/forensics/time_optimal/{fmt_num(a)}deg_umax{fmt_num(u)}Nm.json"
+        for a in s["initial_angles_deg"]
+        for u in s["u_max_values"]
+    ]

@@ -390,6 +390,17 @@ properties:
           mass_bin_edges: {type: array, minItems: 2, items: {type: number, exclusiveMinimum: 0, maximum: 500}, description: "Occupant-mass bins of the success table, besides 'all' (kg).", default: [30.0, 60.0, 90.0, 120.0]}
           body_com_height: {type: number, description: "Chair-body centroid height above the axle in the occupant-mass model (m).", default: 0.20, exclusiveMinimum: 0, maximum: 2}
           body_radius_of_gyration: {type: number, description: "Chair-body pitch radius of gyration in the occupant-mass model (m).", default: 0.30, exclusiveMinimum: 0, maximum: 2}
+      time_optimal:
+        description: "Physical-limit certificate (hybridbalance.studies.time_optimal): least time to first enter the settling band and to arrive upright at rest, under the torque bound alone."
+        type: object
+        additionalProperties: false
+        properties:
+          initial_angles_deg: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90}, description: "Initial pitch angles, released at rest (deg).", default: [15.0, 25.0, 35.0, 40.0, 45.0]}
+          u_max_values: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0, maximum: 1000}, description: "Torque bounds (N m per wheel); 1000 is the effectively unbounded case.", default: [40.0, 80.0, 120.0, 200.0, 1000.0]}
+          intervals: {type: integer, description: "Control intervals of the free-final-time problem; even (half of them gives the discretisation error) (-).", default: 100, minimum: 4, maximum: 10000, multipleOf: 2}
+          rk4_substeps: {type: integer, description: "RK4 steps per control interval (-).", default: 4, minimum: 1, maximum: 100}
+          max_pitch_deg: {type: number, description: "Path bound on |theta| (deg).", default: 90.0, exclusiveMinimum: 0, maximum: 180}
+          max_time: {type: number, description: "Upper bound on the free final time (s).", default: 20.0, exclusiveMinimum: 0, maximum: 600}
       friction:
         description: "Flat-ground friction study, Sect. 4.3.6, Table 8 / Fig. C1 (hybridbalance.studies.friction), on the contact plant."
         type: object
