@@ -22,6 +22,7 @@ prototype        log manifest, ingestion, pitch estimation, prototype twin
 figures, tables  plots and rendered tables from saved results
 audit, errata, reproduction, reference
                  paper consistency, misprints, claim verdicts, reference comparison
+forensics        the distance of our tables to the paper's, per table and in total
 cli              ``python -m hybridbalance {simulate,ingest}``
 """
 

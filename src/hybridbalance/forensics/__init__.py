@@ -1,0 +1,10 @@
+"""Forensic reproduction: how far our tables are from the paper's, and why.
+
+Modules
+-------
+distance   one number per table (and a total) comparing our table with the paper's on the cells
+           both have; the quantity the hypothesis search minimises
+
+The physical-limit certificate (least times under the torque bound) is a study:
+:mod:`hybridbalance.studies.time_optimal`.
+"""
