@@ -30,6 +30,7 @@ simulation:          # SimulationSettings
   duration: 10.0     # s
   max_substep: 0.001 # s
   overturn_angle_deg: 90.0  # deg
+  computation_delay_samples: 0  # samples from a measurement to its input acting (0: the usual idealisation)
 
 metrics:             # MetricSettings
   tolerance_fraction: 0.05     # -

@@ -73,3 +73,40 @@ def test_save_load_round_trip(tmp_path, params):
 def test_invalid_duration(params):
     with pytest.raises(ValueError):
         simulate(_Constant(), ODEPlant(params), [0, 0, 0, 0], 0.0, 0.01)
+
+
+@pytest.mark.parametrize("delay", [1, 3])
+def test_a_computation_delay_applies_each_input_delay_samples_later(params, delay):
+    """The input acting over sample k is the LQR law of the state measured delay samples earlier
+    (zero before the first arrives), and the plant integrates that input: a second run with no
+    delay and a controller that replays those inputs gives the same trajectory."""
+    ctrl = LQRController(params, 80.0)
+    x0 = [0, math.radians(10), 0, 0]
+    rec = simulate(ctrl, ODEPlant(params), x0, 1.0, 0.02, delay_samples=delay)
+    assert rec.outcome == "completed" and len(rec.t) == 51
+    np.testing.assert_array_equal(rec.u[:delay], 0.0)
+    law = np.array([ctrl.make_step(0.0, x)[0] for x in rec.x[:-1]])
+    np.testing.assert_allclose(rec.u[delay:-1], law[:-delay], rtol=0, atol=1e-12)
+
+    class Replay(_Constant):
+        def make_step(self, t, x):
+            return rec.u[int(round(t / 0.02))], StepInfo(mode="replay")
+
+    again = simulate(Replay(), ODEPlant(params), x0, 1.0, 0.02)
+    np.testing.assert_array_equal(again.x, rec.x)
+    undelayed = simulate(LQRController(params, 80.0), ODEPlant(params), x0, 1.0, 0.02)
+    assert np.max(np.abs(undelayed.theta - rec.theta)) > 1e-3
+
+
+def test_a_negative_delay_is_rejected(params):
+    with pytest.raises(ValueError, match="^delay_samples must be >= 0, got -1$"):
+        simulate(_Constant(), ODEPlant(params), [0, 0, 0, 0], 0.1, 0.02, delay_samples=-1)
+
+
+def test_the_delay_setting_reaches_the_closed_loop():
+    from hybridbalance.experiment import Case, run_case
+
+    case = Case(controller="lqr", theta0_deg=10.0, duration=0.2, label="d")
+    rec = run_case(case, {"simulation": {"computation_delay_samples": 2}})
+    np.testing.assert_array_equal(rec.u[:2], 0.0)
+    assert rec.u[2] != 0.0

@@ -155,6 +155,7 @@ def run_case(case: Case, settings: Settings | Mapping[str, Any] | None) -> RunRe
         s.simulation.sample_time,
         disturbance,
         math.radians(s.simulation.overturn_angle_deg),
+        s.simulation.computation_delay_samples,
     )
 
 

@@ -96,6 +96,11 @@ class SimulationSettings:
     """Largest RK4 substep of the ODE plant (s); fourth-order convergence is shown in the tests."""
     overturn_angle_deg: float = 90.0
     """``|theta|`` at or beyond this ends a run as 'failed' (deg): the body lies on the ground."""
+    computation_delay_samples: int = 0
+    """Samples between a measurement and the input computed from it acting on the plant (-). Paper
+    silent; 0 (the input acts over the sample it was computed in) is the usual simulation
+    idealisation. 1 models a controller that needs its whole period to compute; the samples before
+    the first input arrives get zero torque."""
 
     def __post_init__(self) -> None:
         _check(
@@ -103,6 +108,7 @@ class SimulationSettings:
             "simulation: sample_time, u_max, duration and max_substep must be positive",
         )
         _check(0 < self.overturn_angle_deg <= 90, "simulation.overturn_angle_deg must be in (0, 90]")
+        _check(self.computation_delay_samples >= 0, "simulation.computation_delay_samples must be >= 0")
 
 
 @dataclass(frozen=True)

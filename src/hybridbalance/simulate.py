@@ -128,6 +128,7 @@ def simulate(
     sample_time: float,
     disturbance: Disturbance | None = None,
     overturn_angle: float = math.pi / 2,
+    delay_samples: int = 0,
 ) -> RunRecord:
     """Run the closed loop from ``x0`` for ``duration`` seconds.
 
@@ -144,6 +145,9 @@ def simulate(
         Horizontal force at the centre of mass.
     overturn_angle : float
         ``|theta| >= overturn_angle`` ends the run with outcome ``"failed"`` (rad).
+    delay_samples : int
+        The input computed at sample ``k`` acts over sample ``k + delay_samples``; zero torque
+        before the first one arrives. The trajectory's ``u`` is the input that acted.
 
     Returns
     -------
@@ -151,6 +155,9 @@ def simulate(
     """
     if not (sample_time > 0 and duration > 0):
         raise ValueError(f"need positive duration and sample_time, got {duration}, {sample_time}")
+    if delay_samples < 0:
+        raise ValueError(f"delay_samples must be >= 0, got {delay_samples}")
+    pending = [0.0] * delay_samples  # inputs computed but not yet acting, oldest first
     disturbance = disturbance or NoDisturbance()
     n = int(round(duration / sample_time))
     controller.reset()
@@ -180,7 +187,9 @@ def simulate(
             statistics_tb = traceback.format_exc(limit=3)
             extras.setdefault("_traceback", []).append(statistics_tb)  # type: ignore[arg-type]
             break
-        us.append(float(u))
+        pending.append(float(u))
+        u = pending.pop(0)
+        us.append(u)
         modes.append(info.mode)
         forces.append(disturbance.force(t))
         solve_times.append(info.solve_time)

@@ -87,6 +87,7 @@ properties:
       duration: {$ref: "#/$defs/duration", description: "Default simulated time of a run, e.g. for the CLI (s)."}
       max_substep: {type: number, description: "Largest RK4 substep of the ODE plant (s).", default: 0.001, exclusiveMinimum: 0, maximum: 0.01}
       overturn_angle_deg: {type: number, description: "|theta| >= this ends a run as failed (deg).", default: 90.0, exclusiveMinimum: 0, maximum: 90}
+      computation_delay_samples: {type: integer, description: "Samples between a measurement and its input acting on the plant; zero torque until the first arrives (-).", default: 0, minimum: 0, maximum: 100}
 
   metrics:
     description: Performance indices (Sect. 3.4.2, Appendix C) and the five-index cost (Eqs. 41-43).
