@@ -55,6 +55,7 @@ nmpc:                # NMPCSettings, Sect. 3.3, Eqs. 38-40
   R: 0.1                           # Eq. 39
   horizon: 50                      # samples
   terminal_weight: 0.0             # -, 0 = Eq. 38 as printed
+  midpoint: textbook          # textbook (corrected sign) | as_printed (Eq. 46's sign, erratum E2)
   input_interpolation: linear
   solver: sqpmethod
   qpsol: qrqp

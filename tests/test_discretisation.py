@@ -105,7 +105,8 @@ def test_midpoint_is_cubic_hermite_interpolant_midpoint():
 
 
 def _printed_sign_step(f, x, u, h):
-    """Eq. 46 exactly as printed (erratum E2): midpoint with ``+ dt/8 [f_{k+1} - f_k]``."""
+    """Eq. 46 exactly as printed (erratum E2): midpoint with ``+ dt/8 [f_{k+1} - f_k]``, written
+    out here independently of the package's ``midpoint="as_printed"``."""
     from scipy.optimize import fsolve
 
     def res(xn):
@@ -114,6 +115,21 @@ def _printed_sign_step(f, x, u, h):
         return xn - x - (h / 6.0) * (fk + 4.0 * f(xm, u) + fn)
 
     return fsolve(res, rk4_step(f, x, u, h), xtol=1e-13, full_output=True)[0]
+
+
+def test_the_as_printed_midpoint_form_is_eq46_as_printed():
+    from hybridbalance.discretisation import hermite_simpson_midpoint
+
+    x, xn = np.array([0.1, 0.2]), np.array([0.3, -0.1])
+    fk, fn = np.array([1.0, 2.0]), np.array([-1.0, 0.5])
+    np.testing.assert_allclose(hermite_simpson_midpoint(x, xn, fk, fn, 0.4, "as_printed"), [0.2 - 0.1, 0.05 - 0.075])
+    np.testing.assert_allclose(hermite_simpson_midpoint(x, xn, fk, fn, 0.4), [0.2 + 0.1, 0.05 + 0.075])
+    with pytest.raises(ValueError, match="unknown midpoint form 'printed'"):
+        hermite_simpson_midpoint(x, xn, fk, fn, 0.4, "printed")
+    # the package's printed-form defect vanishes on the independent printed-form step
+    xs = _printed_sign_step(f_lin, X0, 0.7, 0.05)
+    assert np.max(np.abs(hermite_simpson_residual(f_lin, X0, 0.7, 0.7, xs, 0.05, midpoint="as_printed"))) < 1e-12
+    assert np.max(np.abs(hermite_simpson_residual(f_lin, X0, 0.7, 0.7, xs, 0.05))) > 1e-8
 
 
 def test_printed_sign_of_eq46_loses_fourth_order():

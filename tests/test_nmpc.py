@@ -76,6 +76,25 @@ def test_single_solve_is_a_consistent_hermite_simpson_plan(solver):
         assert np.allclose(xn, X[k + 1], atol=1e-7)
 
 
+def test_the_as_printed_midpoint_plans_with_eq46_as_printed():
+    """nmpc.midpoint reaches the transcription: the plan obeys the printed-sign step (solved here
+    by SciPy on the printed residual), not the textbook one, and its first input differs."""
+    from scipy.optimize import fsolve
+
+    from hybridbalance.discretisation import hermite_simpson_residual
+
+    c = NMPCController(P, UMAX, DT, replace(FAST, midpoint="as_printed"))
+    u, _ = c.make_step(0.0, x0(30))
+    X, U = c.predicted_plan()
+    f = lambda x, uu: dynamics(x, uu, P)  # noqa: E731
+    for k in range(20):
+        res = lambda xn, k=k: hermite_simpson_residual(f, X[k], U[k], U[k + 1], xn, DT, midpoint="as_printed")  # noqa: E731
+        assert np.allclose(fsolve(res, X[k + 1], xtol=1e-13), X[k + 1], atol=1e-7)
+    assert not np.allclose(hermite_simpson_step(f, X[0], U[0], U[1], DT), X[1], atol=1e-7)
+    textbook, _ = NMPCController(P, UMAX, DT, FAST).make_step(0.0, x0(30))
+    assert abs(u - textbook) > 1e-3
+
+
 def test_warm_start_shift_moves_every_stage_one_sample_forward():
     c = NMPCController(P, UMAX, DT, FAST)
     c.make_step(0.0, x0(30))

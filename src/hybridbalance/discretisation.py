@@ -31,25 +31,34 @@ def rk4_step(f: RHS, x: Vector, u: float, dt: float) -> Vector:
     return x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
 
 
-def hermite_simpson_midpoint(x, x_next, f_k, f_next, dt):
-    """Midpoint state of Eq. 46 (corrected sign, erratum E2)."""
-    return 0.5 * (x + x_next) + (dt / 8.0) * (f_k - f_next)
+MIDPOINT_FORMS = ("textbook", "as_printed")
 
 
-def hermite_simpson_residual(f: RHS, x, u, u_next, x_next, dt, *, f_k=None, f_next=None):
+def hermite_simpson_midpoint(x, x_next, f_k, f_next, dt, form: str = "textbook"):
+    """Midpoint state of Eq. 46: ``"textbook"`` (the corrected sign, erratum E2, fourth order) or
+    ``"as_printed"`` (the paper's sign, ``+ dt/8 [f_{k+1} - f_k]``, second order)."""
+    if form == "textbook":
+        return 0.5 * (x + x_next) + (dt / 8.0) * (f_k - f_next)
+    if form == "as_printed":
+        return 0.5 * (x + x_next) + (dt / 8.0) * (f_next - f_k)
+    raise ValueError(f"unknown midpoint form {form!r}; expected one of {MIDPOINT_FORMS}")
+
+
+def hermite_simpson_residual(f: RHS, x, u, u_next, x_next, dt, *, f_k=None, f_next=None, midpoint: str = "textbook"):
     """Defect of the Hermite-Simpson collocation constraint (zero on a valid step).
 
     Works with NumPy arrays and CasADi symbols alike (only arithmetic and ``f``).
     ``f_k = f(x, u)`` and ``f_next = f(x_next, u_next)`` may be passed in when the caller
     has them already: a transcription evaluates ``f`` once per node and shares it between
     the two intervals that meet there (the same defect, a third fewer ``f`` evaluations).
+    ``midpoint``: the form of :func:`hermite_simpson_midpoint`.
     """
     if f_k is None:
         f_k = f(x, u)
     if f_next is None:
         f_next = f(x_next, u_next)
     u_mid = 0.5 * (u + u_next)
-    x_mid = hermite_simpson_midpoint(x, x_next, f_k, f_next, dt)
+    x_mid = hermite_simpson_midpoint(x, x_next, f_k, f_next, dt, midpoint)
     return x_next - x - (dt / 6.0) * (f_k + 4.0 * f(x_mid, u_mid) + f_next)
 
 

@@ -240,6 +240,10 @@ class NMPCSettings:
     input_interpolation: Literal["linear", "zoh"] = "linear"
     """'linear': ``u_m = (u_k+u_{k+1})/2`` inside a Hermite-Simpson interval (paper, Sect. 4.2.1);
     'zoh': piecewise-constant ``u_k`` (what the plant's zero-order hold applies; not the paper's form)."""
+    midpoint: Literal["textbook", "as_printed"] = "textbook"
+    """Hermite-Simpson midpoint of the prediction model: 'textbook' (the corrected sign, fourth
+    order) or 'as_printed' (Eq. 46's sign, erratum E2: second order). The paper's text describes
+    the standard scheme, so the misprint is taken as typographical."""
     solver: Literal["ipopt", "fatrop", "sqpmethod", "rti"] = "sqpmethod"
     """NLP solver. Default: CasADi's SQP with the sparse active-set QP solver qrqp, exact Hessian,
     expanded, primal-dual warm start: the fastest configuration that meets the accuracy target
@@ -285,6 +289,10 @@ class NMPCSettings:
     def __post_init__(self) -> None:
         _check(self.solver in SOLVERS, f"nmpc.solver must be one of {SOLVERS}, got {self.solver!r}")
         _check(self.fallback in FALLBACKS, f"nmpc.fallback must be one of {FALLBACKS}, got {self.fallback!r}")
+        _check(
+            self.midpoint in ("textbook", "as_printed"),
+            f"nmpc.midpoint must be 'textbook' or 'as_printed', got {self.midpoint!r}",
+        )
         _check(
             self.input_interpolation in ("linear", "zoh"),
             f"nmpc.input_interpolation must be 'linear' or 'zoh', got {self.input_interpolation!r}",

@@ -147,6 +147,7 @@ properties:
       R: {type: number, description: "Input weight R_n (-), Eq. 39.", default: 0.1, exclusiveMinimum: 0, maximum: 1.0e+6}
       horizon: {type: integer, description: "Prediction horizon N_p (samples).", default: 50, minimum: 1, maximum: 500}
       terminal_weight: {type: number, description: "Factor on a terminal cost x_N^T P x_N with the LQR Riccati matrix (-); 0 = Eq. 38 as printed.", default: 0.0, minimum: 0, maximum: 1.0e+6}
+      midpoint: {type: string, enum: [textbook, as_printed], description: "Hermite-Simpson midpoint of the prediction model: corrected sign (textbook) or Eq. 46 as printed (erratum E2) (-).", default: textbook}
       input_interpolation: {type: string, enum: [linear, zoh], description: "Input inside a collocation interval: linear (u_m = (u_k+u_k+1)/2, Eq. 46) or zero-order hold (-).", default: linear}
       solver: {type: string, enum: [sqpmethod, ipopt, fatrop, rti], description: "NLP solver (-).", default: sqpmethod}
       qpsol: {type: string, enum: [qrqp, qpoases, osqp, hpipm], description: "QP solver of sqpmethod/rti (-).", default: qrqp}

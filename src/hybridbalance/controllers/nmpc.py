@@ -20,6 +20,9 @@ Choices the paper leaves open (all in :class:`NMPCSettings`):
 * **Horizon closure.** The last Hermite-Simpson interval needs the input at its end,
   ``u_N``, which Eqs. 38 and 40 do not list: it is held, ``u_N = u_{N-1}``
   (:class:`_Transcription` gives the reason).
+* **Midpoint form.** Eq. 46 as printed has the midpoint's correction with the wrong sign
+  (erratum E2: second order instead of fourth); ``midpoint="textbook"`` (default) uses the
+  corrected form, ``"as_printed"`` the paper's, to test whether the paper ran it.
 * **Input interpolation.** The prediction model interpolates ``u`` linearly inside an
   interval (``u_m = (u_k + u_{k+1})/2``, the paper's form, default), whereas the plant
   holds ``u_0`` constant over the sample (zero-order hold). This model-plant mismatch is
@@ -120,10 +123,14 @@ class _Transcription:
             Un = U + [U[N - 1]]  # node inputs with the held closure u_N = u_{N-1}
             F = [f(X[i], Un[i]) for i in range(N + 1)]
             for i in range(N):
-                g.append(hermite_simpson_residual(fx, X[i], Un[i], Un[i + 1], X[i + 1], dt, f_k=F[i], f_next=F[i + 1]))
+                g.append(
+                    hermite_simpson_residual(
+                        fx, X[i], Un[i], Un[i + 1], X[i + 1], dt, f_k=F[i], f_next=F[i + 1], midpoint=s.midpoint
+                    )
+                )
         else:  # zoh: u_i at both ends of interval i, so the end rates are not shared
             for i in range(N):
-                g.append(hermite_simpson_residual(fx, X[i], U[i], U[i], X[i + 1], dt))
+                g.append(hermite_simpson_residual(fx, X[i], U[i], U[i], X[i + 1], dt, midpoint=s.midpoint))
         self.ng = 4 * (N + 1)
         nlp = {"x": ca.vertcat(*w), "p": P, "f": J, "g": ca.vertcat(*g)}
         lbw = -np.inf * np.ones(self.nw)
