@@ -36,6 +36,8 @@ metrics:             # MetricSettings
   tolerance_fraction: 0.05     # -
   steady_state_fraction: 0.10  # -
   unsettled_factor: 1.2        # -
+  settling_rule: last_exit     # last_exit (stays in the band after) | first_entry
+  absolute_band_deg: null      # deg; null = tolerance_fraction x |initial angle|
   weights: [0.18, 0.30, 0.20, 0.15, 0.17]  # -, Eq. 43
 
 lqr:                 # LQRSettings, Eq. 36

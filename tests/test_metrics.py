@@ -191,3 +191,35 @@ def test_steady_state_mask_of_a_record_not_starting_at_zero():
     t = np.linspace(100.0, 110.0, 1001)
     m = steady_state_mask(t, 0.1)
     assert t[m].min() == pytest.approx(109.0) and m.sum() == 101
+
+
+def test_first_entry_time_interpolates_the_first_crossing_into_the_band():
+    from hybridbalance.metrics import first_entry_time
+
+    t = np.array([0.0, 1.0, 2.0, 3.0, 4.0])
+    a = np.array([10.0, 6.0, 2.0, 8.0, 1.0])  # enters between 1 and 2 s, leaves, re-enters
+    assert first_entry_time(t, a, 4.0) == pytest.approx(1.5)
+    assert first_entry_time(t, -a, 4.0) == pytest.approx(1.5)  # |theta|
+    assert first_entry_time(t, a, 10.0) == 0.0  # starts inside (the band edge counts as inside)
+    assert first_entry_time(t, a, 0.5) is None
+    assert settling_time(t, a, 4.0) == pytest.approx(3.0 + 4.0 / 7.0)  # the last exit, for contrast
+
+
+def test_the_settling_rule_and_an_absolute_band_change_the_settling_time_only():
+    t = np.linspace(0.0, 10.0, 1001)
+    theta = np.radians(20.0) * np.exp(-t) * np.cos(3.0 * t)
+    base = performance_indices(t, theta, np.radians(20.0), MetricSettings())
+    first = performance_indices(t, theta, np.radians(20.0), MetricSettings(settling_rule="first_entry"))
+    fixed = performance_indices(t, theta, np.radians(20.0), MetricSettings(absolute_band_deg=2.0))
+    assert first.settling_time_s < base.settling_time_s
+    assert fixed.tolerance_band_deg == 2.0 and base.tolerance_band_deg == pytest.approx(1.0)
+    assert fixed.settling_time_s < base.settling_time_s
+    for other in (first, fixed):
+        assert other.steady_state_error_deg == base.steady_state_error_deg
+        assert other.drift_rate_deg_s == base.drift_rate_deg_s
+    with pytest.raises(ValueError, match="settling_rule must be 'last_exit' or 'first_entry'"):
+        MetricSettings(settling_rule="first")
+    with pytest.raises(ValueError, match="absolute_band_deg must be positive or null, got 0.0"):
+        MetricSettings(absolute_band_deg=0.0)
+    assert MetricSettings(absolute_band_deg=3.0).band_deg(45.0) == 3.0
+    assert MetricSettings().band_deg(-40.0) == pytest.approx(2.0)

@@ -110,3 +110,19 @@ def test_the_delay_setting_reaches_the_closed_loop():
     rec = run_case(case, {"simulation": {"computation_delay_samples": 2}})
     np.testing.assert_array_equal(rec.u[:2], 0.0)
     assert rec.u[2] != 0.0
+
+
+def test_recovery_means_staying_in_the_band_whatever_the_settling_rule():
+    from hybridbalance.experiment import is_recovered
+    from hybridbalance.settings import MetricSettings
+
+    t = np.linspace(0.0, 2.0, 5)
+    theta = np.radians([20.0, 0.5, 0.5, 5.0, 5.0])  # enters the 1 deg band, then leaves it for good
+    x = np.zeros((5, 4))
+    x[:, 1] = theta
+    rec = RunRecord(t, x, np.zeros(5), ["lqr"] * 5, np.zeros(5), "completed")
+    for rule in ("last_exit", "first_entry"):
+        assert not is_recovered(rec, math.radians(20.0), MetricSettings(settling_rule=rule))
+    assert is_recovered(rec, math.radians(20.0), MetricSettings(absolute_band_deg=6.0))
+    failed = RunRecord(t, x, np.zeros(5), ["lqr"] * 5, np.zeros(5), "failed")
+    assert not is_recovered(failed, math.radians(20.0), MetricSettings(absolute_band_deg=6.0))

@@ -206,10 +206,16 @@ def run_indices(record: RunRecord, theta0: float, settings):
 
 def is_recovered(record: RunRecord, theta0: float, settings) -> bool:
     """The project's one recovery ("stable") criterion: the run completed without overturning
-    *and* ``|theta|`` settled inside the tolerance band (``settings.tolerance_fraction`` x
-    ``|theta0|``) and stayed there to the end. A run too short for indices is not recovered."""
-    indices = run_indices(record, theta0, settings)
-    return (not record.failed) and indices is not None and indices.settled
+    *and* ``|theta|`` settled inside the tolerance band (``settings.band_deg``) and stayed there
+    to the end, whatever ``settings.settling_rule`` defines as the settling time. A run too short
+    for indices is not recovered."""
+    from hybridbalance.metrics import settling_time
+
+    if record.failed or len(record.t) < 3:
+        return False
+    # in degrees, the same arithmetic as performance_indices
+    band = settings.band_deg(math.degrees(theta0))
+    return settling_time(record.t, np.degrees(record.theta), band) is not None
 
 
 class NoisyMeasurement:

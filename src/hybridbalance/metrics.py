@@ -37,6 +37,7 @@ __all__ = [
     "MetricSettings",
     "settling_time",
     "steady_state_mask",
+    "first_entry_time",
     "performance_indices",
     "five_index_cost",
     "NOT_SETTLED",
@@ -91,6 +92,21 @@ def settling_time(t: np.ndarray, theta: np.ndarray, band: float) -> float | None
     return float(t[k] + (a0 - band) / (a0 - a1) * (t[k + 1] - t[k]))
 
 
+def first_entry_time(t: np.ndarray, theta: np.ndarray, band: float) -> float | None:
+    """First time ``|theta| <= band``: ``t[0]`` if the record starts in the band, ``None`` if it
+    never enters it; interpolated linearly between the last sample outside and the first inside."""
+    t = np.asarray(t, float)
+    a = np.abs(np.asarray(theta, float))
+    inside = np.flatnonzero(a <= band)
+    if inside.size == 0:
+        return None
+    k = int(inside[0])
+    if k == 0:
+        return float(t[0])
+    a0, a1 = a[k - 1], a[k]  # a0 > band >= a1
+    return float(t[k - 1] + (a0 - band) / (a0 - a1) * (t[k] - t[k - 1]))
+
+
 def steady_state_mask(t: np.ndarray, fraction: float) -> np.ndarray:
     """Boolean mask of the trailing ``fraction`` of the time span."""
     t = np.asarray(t, float)
@@ -125,8 +141,9 @@ def performance_indices(
     if t.shape != th.shape or np.any(np.diff(t) <= 0):
         raise ValueError("time must increase strictly, one pitch sample per time")
     th0 = math.degrees(theta0) if theta0 is not None else th[0]
-    band = settings.tolerance_fraction * abs(th0)
-    ts = None if failed else settling_time(t, th, band)
+    band = settings.band_deg(th0)
+    rule = settling_time if settings.settling_rule == "last_exit" else first_entry_time
+    ts = None if failed else rule(t, th, band)
     mask = steady_state_mask(t, settings.steady_state_fraction)
     tw, thw = t[mask], th[mask]
     if tw.size >= 2:

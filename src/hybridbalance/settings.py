@@ -160,6 +160,13 @@ class MetricSettings:
     Table 2 to 2e-4 (tested)."""
     weights: tuple[float, float, float, float, float] = FIVE_INDEX_WEIGHTS
     """Eq. 43 weights of (settling time, steady-state error, SD, |drift rate|, max deviation) (-)."""
+    settling_rule: Literal["last_exit", "first_entry"] = "last_exit"
+    """Settling time: 'last_exit', the time after which |theta| stays in the band (the usual
+    control definition; the paper does not state its own), or 'first_entry', the first time it
+    is in the band."""
+    absolute_band_deg: float | None = None
+    """A fixed tolerance band (deg) for every run instead of ``tolerance_fraction`` x |initial
+    angle|; None (default) keeps the relative band of Table 6 (0.75/1.25/1.75 deg at 15/25/35 deg)."""
 
     def __post_init__(self) -> None:
         _check(
@@ -167,7 +174,21 @@ class MetricSettings:
             "metrics: tolerance_fraction and steady_state_fraction must be in (0, 1]",
         )
         _check(len(self.weights) == 5, f"metrics: need 5 weights, got {len(self.weights)}")
+        _check(
+            self.settling_rule in ("last_exit", "first_entry"),
+            f"metrics.settling_rule must be 'last_exit' or 'first_entry', got {self.settling_rule!r}",
+        )
+        _check(
+            self.absolute_band_deg is None or self.absolute_band_deg > 0,
+            f"metrics.absolute_band_deg must be positive or null, got {self.absolute_band_deg}",
+        )
         _check(self.unsettled_factor >= 1 and min(self.weights) >= 0, "metrics: unsettled_factor >= 1, weights >= 0")
+
+    def band_deg(self, theta0_deg: float) -> float:
+        """The tolerance band (deg) of a run from ``theta0_deg``: the one place it is computed."""
+        if self.absolute_band_deg is not None:
+            return self.absolute_band_deg
+        return self.tolerance_fraction * abs(theta0_deg)
 
 
 # --------------------------------------------------------------------------- controllers

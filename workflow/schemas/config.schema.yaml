@@ -97,6 +97,8 @@ properties:
       tolerance_fraction: {type: number, description: "Tolerance band as a fraction of |initial angle| (-).", default: 0.05, exclusiveMinimum: 0, maximum: 1}
       steady_state_fraction: {type: number, description: "Steady-state window, trailing fraction of the run (-).", default: 0.10, exclusiveMinimum: 0, maximum: 1}
       unsettled_factor: {type: number, description: "J5: a never-settled candidate gets this x the largest settled time (-).", default: 1.2, minimum: 1, maximum: 10}
+      settling_rule: {type: string, enum: [last_exit, first_entry], description: "Settling time: last exit from the band (stays in it after) or first entry into it (-).", default: last_exit}
+      absolute_band_deg: {type: [number, "null"], description: "Fixed tolerance band for every run (deg); null = tolerance_fraction x |initial angle|.", default: null, exclusiveMinimum: 0, maximum: 90}
       weights:
         type: array
         description: "Eq. 43 weights of (settling time, steady-state error, SD, |drift rate|, max deviation) (-)."

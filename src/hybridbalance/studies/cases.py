@@ -65,7 +65,7 @@ def case_indices(record: RunRecord, case: Case, settings) -> dict[str, Any]:
 
     theta0 = math.radians(case.theta0_deg)
     if len(record.t) < 3:  # failed within the first two samples
-        band = settings.tolerance_fraction * abs(case.theta0_deg)
+        band = settings.band_deg(case.theta0_deg)
         import numpy as np
 
         row = {
