@@ -89,6 +89,9 @@ def test_smallest_u_max_is_the_bound_whose_least_time_is_the_claim():
     least = smallest_u_max(0.3, 35.0, s)
     assert least.solved and 40.0 < least.time_s < 80.0
     assert minimum_time(35.0, least.time_s, "first_entry", s).time_s == pytest.approx(0.3, abs=1e-6)
+    # a longer claim never needs more torque (its problem holds the shorter one's solution)
+    longer = smallest_u_max(4.0, 35.0, s)
+    assert longer.solved and longer.time_s <= least.time_s + 1e-6
 
 
 @pytest.mark.slow  # six solves, about 8 s
@@ -143,3 +146,13 @@ def test_the_claimed_settling_times_are_every_number_of_tables_5_and_6():
         ("smc", 35.0, 1.0204),
     ]
     assert set(c["initial_angle_deg"] for c in claims) <= set(Settings().studies.time_optimal.initial_angles_deg)
+
+
+@pytest.mark.slow  # two solves at the default 100 intervals, about 35 s
+def test_the_least_torque_of_a_long_claim_is_found_from_a_short_initial_plan():
+    """From 45 deg a 3.976 s claim (Table 5's NMPC) once failed as 'infeasible' when IPOPT started
+    from a plan as long as the claim; a longer claim can never need more torque than a shorter one."""
+    s = Settings()
+    long, short = smallest_u_max(3.976, 45.0, s), smallest_u_max(0.9424, 45.0, s)
+    assert long.solved and short.solved, (long.status, short.status)
+    assert long.time_s <= short.time_s + 1e-6

@@ -159,7 +159,8 @@ def smallest_u_max(claimed_s: float, theta0_deg: float, settings: Settings) -> T
     opti.subject_to(T <= claimed_s)
     _terminal(opti, X, theta0, "first_entry", settings.metrics.tolerance_fraction)
     opti.minimize(bound)
-    opti.set_initial(T, claimed_s)
+    # a long claim needs no long plan: start from a short one (the least U is reached early)
+    opti.set_initial(T, min(claimed_s, 1.0))
     opti.set_initial(bound, 80.0)
     status = _solve(opti)
     if status not in _SOLVED:
