@@ -203,6 +203,12 @@ def test_first_entry_time_interpolates_the_first_crossing_into_the_band():
     assert first_entry_time(t, a, 10.0) == 0.0  # starts inside (the band edge counts as inside)
     assert first_entry_time(t, a, 0.5) is None
     assert settling_time(t, a, 4.0) == pytest.approx(3.0 + 4.0 / 7.0)  # the last exit, for contrast
+    assert first_entry_time(t[:3], [2.0, 6.0, 1.0], 4.0) == 0.0  # inside at the first sample
+    assert first_entry_time(t[:3], [10.0, 4.0, 8.0], 4.0) == 1.0  # a sample on the edge is inside
+    # single precision is computed in double: the same result as the float64 record
+    t32 = np.array([0.1, 3.3, 1000.7], np.float32)
+    a32 = np.array([10.1, 6.3, 2.2], np.float32)
+    assert first_entry_time(t32, a32, 4.05) == first_entry_time(t32.astype(float), a32.astype(float), 4.05)
 
 
 def test_the_settling_rule_and_an_absolute_band_change_the_settling_time_only():
