@@ -67,6 +67,7 @@ GROUPS: dict[str, tuple[list[str], list[str]]] = {
         ["src/hybridbalance/prototype/ingest.py", "src/hybridbalance/prototype/manifest.py"],
         [
             "tests/test_prototype_ingest.py",
+            "tests/test_prototype_manifest.py",
             "tests/test_prototype_twin.py",
             "tests/test_prototype_external.py",
             "tests/test_properties.py",

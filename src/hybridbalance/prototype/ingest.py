@@ -387,7 +387,7 @@ def fig6_metrics(canonical_tables) -> pd.DataFrame:
         rows.append(
             {
                 "label": rep["label"],
-                "source": rep.get("source", ""),
+                "source": rep["source"],
                 "initial_tilt_deg": tilt if tilt is not None else math.degrees(theta[0]),
                 "rows_kept": rep["rows_kept"],
                 "rows_rejected": rep["rows_rejected"],
