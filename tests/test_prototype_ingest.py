@@ -343,10 +343,11 @@ def test_report_of_a_log_pinned_exactly(tmp_path):
     "peak, failed", [("1.5707963267948966", True), ("-1.5707963267948966", True), ("1.5707963", False)]
 )
 def test_failed_when_the_pitch_reaches_90_degrees(tmp_path, peak, failed):
-    lines = ["0,0.1,0", "1,0.2,0", f"2,{peak},0", "3,0.1,0"]
+    lines = ["0,0.1,0", "1,0.2,0", f"2,{peak},0", "3,0.0,0", "4,0.0,0"]
     res = ingest(tmp_path, lines, columns=RAD)
     theta = res.table["theta"].to_numpy()
-    idx = performance_indices(np.arange(4.0), theta, failed=failed).as_row()
+    idx = performance_indices(np.arange(5.0), theta, failed=failed).as_row()
+    assert (idx["settling_time_s"] == "not settled") == failed
     assert res.report["metrics"] == {
         "pitch_column": "theta",
         "theta0": "first sample (no initial_tilt_deg given)",
@@ -381,7 +382,7 @@ def _estimate_log(tmp_path, names, estimate, pitch=True):
         "time": ({"unit": "s"}, t),
         "pitch": ({"unit": "rad"}, theta),
         "gyro_raw": ({"unit": "rad/s"}, rate),
-        "pitch_rate": ({"unit": "rad/s"}, rate),
+        "pitch_rate": ({"unit": "rad/s"}, rate - 0.03),  # another gyro, another bias
         "accel_raw": ({"unit": "m/s^2"}, g * np.sin(theta + 0.02 * np.sin(40 * t))),
         "accel_z_raw": ({"unit": "m/s^2"}, g * np.cos(theta)),
         "accel_raw_direction": ({"unit": "rad"}, theta + 0.03 * np.sin(50 * t)),
@@ -429,6 +430,22 @@ def test_estimate_complementary_from_the_forward_axis_alone_without_a_fit(tmp_pa
     assert res.table["theta_est"].tolist() == hat.tolist()
 
 
+def test_estimate_kalman_starts_from_the_logged_pitch(tmp_path):
+    est = {"method": "kalman", "gyro": "gyro_raw", "accel": "accel_raw", "fit_time_constant": False}
+    res, ch = _estimate_log(tmp_path, ["pitch_rate", "accel_raw", "gyro_raw"], est)
+    acc = accel_tilt(ch["accel_raw"])
+    hat, bias = kalman_pitch(ch["time"], ch["gyro_raw"], acc, theta_init=ch["pitch"][0])
+    assert res.report["estimate"] == {
+        "method": "kalman",
+        "gyro": "gyro_raw",
+        "accel": "asin(accel_raw / g)",
+        "rms_vs_logged_deg": math.degrees(rms(hat, ch["pitch"])),
+        "rms_accel_angle_vs_logged_deg": math.degrees(rms(acc, ch["pitch"])),
+    }
+    assert res.table["theta_est"].tolist() == hat.tolist() and res.table["gyro_bias_est"].tolist() == bias.tolist()
+    assert hat.tolist() != kalman_pitch(ch["time"], ch["gyro_raw"], acc)[0].tolist()
+
+
 def test_estimate_kalman_without_a_logged_pitch(tmp_path):
     est = {"method": "kalman", "gyro": "pitch_rate", "accel": "accel_raw_direction"}
     res, ch = _estimate_log(tmp_path, ["pitch_rate", "accel_raw_direction", "gyro_raw"], est, pitch=False)
@@ -449,14 +466,14 @@ def test_estimate_kalman_without_a_logged_pitch(tmp_path):
 
 
 def test_written_outputs_exactly(tmp_path):
-    lines = ["0,10.0,0.0", "5,9.0,-200.0", "5,1,1", "10,8.0,-200.0"]
+    lines = ["0,10.0,0.0", "5,9.0,-200.0", "5,1,1", "10,8.0,1e-9"]
     res = ingest(tmp_path, lines, on_error="quarantine", initial_tilt_deg=10)
     out = tmp_path / "a" / "b"
     for _ in range(2):  # a second write into the existing folder overwrites
         paths = write_outputs(res, out)
     assert paths == {"table": out / "run.csv", "report": out / "run.report.json", "rejected": out / "run.rejected.csv"}
     assert paths["table"].read_text() == (
-        "line,t,theta,thetadot\n1,0,0.1745329252,0\n2,0.005,0.1570796327,-3.490658504\n4,0.01,0.1396263402,-3.490658504\n"
+        "line,t,theta,thetadot\n1,0,0.1745329252,0\n2,0.005,0.1570796327,-3.490658504\n4,0.01,0.1396263402,1.745329252e-11\n"
     )
     assert paths["report"].read_text() == json.dumps(res.report, indent=2) + "\n"
     assert paths["rejected"].read_bytes() == b"line,reason,raw\r\n3,duplicate timestamp '5',\"5,1,1\"\r\n"
@@ -527,15 +544,19 @@ def test_fig6_metrics_needs_the_report_beside_each_table(tmp_path):
         with pytest.raises(IngestError) as exc:
             fig6_metrics([tmp_path / "out" / "a.csv", path])
         assert str(exc.value) == f"{path}: no report beside it ({rep})"
-    # a pitch estimated instead of logged, and a recorded fall
-    lines = ["0,0.1,0", "1,0.2,0", "2,-1.6,0", "3,0.1,0"]
-    res = ingest(tmp_path, lines, columns=RAD, initial_tilt_deg=5)
-    res.table = res.table.rename(columns={"theta": "theta_est"})
-    write_outputs(res, tmp_path / "est")
-    row = fig6_metrics([tmp_path / "est" / "run.csv"]).to_dict("records")[0]
-    idx = performance_indices(np.arange(4.0), res.table["theta_est"], theta0=math.radians(5), failed=True).as_row()
-    assert row["failed"] is True and row["initial_tilt_deg"] == 5
-    assert {k: row[k] for k in idx} == idx
+    # a pitch estimated instead of logged, a recorded fall and a large tilt short of one; the
+    # clock starts at 1 s and each record ends inside the band
+    for peak, failed in (("-1.6", True), ("1.2", False)):
+        lines = ["1,0.1,0", "2,0.2,0", f"3,{peak},0", "4,0.0,0", "5,0.0,0"]
+        res = ingest(tmp_path, lines, columns=RAD, initial_tilt_deg=5)
+        res.table = res.table.rename(columns={"theta": "theta_est"})
+        write_outputs(res, tmp_path / "est")
+        row = fig6_metrics([tmp_path / "est" / "run.csv"]).to_dict("records")[0]
+        theta = res.table["theta_est"].to_numpy()
+        idx = performance_indices(np.arange(5.0), theta, theta0=math.radians(5), failed=failed).as_row()
+        assert row["failed"] is failed and row["initial_tilt_deg"] == 5 and row["duration_s"] == 4.0
+        assert {k: row[k] for k in idx} == idx
+        assert (idx["settling_time_s"] == "not settled") == failed
 
 
 def test_period_statistics_exactly():

@@ -108,7 +108,8 @@ def test_full_entry_resolved_exactly(tmp_path):
     assert a.where == f"{mp}: logs[0] (label 'a-1.x_y')" and b.where == f"{mp}: logs[1] (label 'b')"
     assert a.column("time") == a.columns[1] and a.column("pitch_rate") is None
     # defaults of an entry that says nothing more than it must
-    b = parse_manifest({"logs": [item(header=False)]}, mp).logs[0]
+    b, no_header = parse_manifest({"logs": [item(), item(label="b", header=False)]}, mp).logs
+    assert no_header.header_lines == 0
     assert (b.delimiter, b.header_lines, b.comment, b.source, b.initial_tilt_deg, b.on_error, b.notes) == (
         "whitespace",
         0,

@@ -41,7 +41,7 @@ import pandas as pd
 
 from hybridbalance.metrics import performance_indices
 from hybridbalance.prototype.estimate import accel_tilt, complementary_filter, fit_time_constant, kalman_pitch, rms
-from hybridbalance.prototype.manifest import IngestError, LogEntry, Manifest, load_manifest
+from hybridbalance.prototype.manifest import ColumnSpec, IngestError, LogEntry, Manifest, load_manifest
 
 __all__ = [
     "IngestResult",
@@ -78,20 +78,31 @@ def _split(line: str, delimiter: str) -> list[str]:
     return [tok.strip() for tok in line.split(delimiter)]
 
 
-def _parse_token(tok: str) -> tuple[float | None, str]:
+def _parse_token(tok: str) -> float | str:
+    """The value of a token, or why it is not one."""
     if tok.lower() in _NONFINITE:
-        return None, "non-finite value"
+        return "non-finite value"
     if not _NUMBER.match(tok):
-        return None, "non-numeric token"
+        return "non-numeric token"
     v = float(tok)
-    if not math.isfinite(v):  # e.g. 1e999 overflows to inf
-        return None, "non-finite value"
-    return v, ""
+    return v if math.isfinite(v) else "non-finite value"  # e.g. 1e999 overflows to inf
+
+
+def _parse_row(toks: list[str], used: tuple[ColumnSpec, ...]) -> list[float] | str:
+    """The used columns of a row in SI units, or why the row is bad (its first bad token)."""
+    row = []
+    for c in used:
+        v = _parse_token(toks[c.index])
+        if isinstance(v, str):
+            return f"{v} {toks[c.index]!r} in column {c.index + 1} ({c.field})"
+        row.append(v * c.factor)
+    return row
 
 
 def period_statistics(t: np.ndarray, gap_factor: float = GAP_FACTOR) -> dict[str, Any]:
     """Sample-period statistics of strictly increasing times ``t`` (s); see module docstring."""
-    dt = np.diff(np.asarray(t, float))
+    t = np.asarray(t)
+    dt = np.diff(t)
     if dt.size == 0:
         return {
             "median_s": None,
@@ -176,23 +187,20 @@ def _read_rows(entry: LogEntry, on_error: str):
         if len(toks) != entry.n_columns:
             reject(i, f"wrong column count: expected {entry.n_columns}, got {len(toks)}", line)
             continue
-        row: list[float] = []
-        bad = ""
-        for c in used:
-            v, why = _parse_token(toks[c.index])
-            if v is None:
-                bad = f"{why} {toks[c.index]!r} in column {c.index + 1} ({c.field})"
-                break
-            row.append(v * c.factor)
-        if bad:
-            reject(i, bad, line)
+        row = _parse_row(toks, used)
+        if isinstance(row, str):
+            reject(i, row, line)
             continue
         t = row[used.index(time_col)]
-        if t == last_t:
-            reject(i, f"duplicate timestamp {toks[time_col.index]!r}", line)
-            continue
-        if t < last_t:
-            reject(i, f"non-monotonic timestamp {toks[time_col.index]!r} (previous kept time {last_t:.9g} s)", line)
+        if t <= last_t:
+            tok = toks[time_col.index]
+            reject(
+                i,
+                f"duplicate timestamp {tok!r}"
+                if t == last_t
+                else f"non-monotonic timestamp {tok!r} (previous kept time {last_t:.9g} s)",
+                line,
+            )
             continue
         last_t = t
         values.append(row)
@@ -257,10 +265,9 @@ def ingest_log(entry: LogEntry, on_error: str | None = None) -> IngestResult:
         raise IngestError(
             f"{entry.path}: only {len(values)} valid row(s) of {rows_read}; need at least 3 ({entry.where})"
         )
-    table = pd.DataFrame(np.asarray(values, float), columns=[c.column for c in entry.columns])
+    table = pd.DataFrame(values, columns=[c.column for c in entry.columns])
+    table = table[["t", *(c for c in table.columns if c != "t")]]
     table.insert(0, "line", lines)
-    cols = ["line", "t"] + [c for c in table.columns if c not in ("line", "t")]
-    table = table[cols]
     t = table["t"].to_numpy()
     report: dict[str, Any] = {
         "label": entry.label,
@@ -334,7 +341,7 @@ def add_ingest_arguments(parser: argparse.ArgumentParser) -> argparse.ArgumentPa
     """Arguments of ``python -m hybridbalance ingest``."""
     parser.add_argument("--manifest", required=True, help="manifest YAML (see hybridbalance.prototype.manifest)")
     parser.add_argument("--out", required=True, help="output folder for <label>.csv/.report.json/.rejected.csv")
-    parser.add_argument("--root", default=None, help="override the manifest's root folder for log paths")
+    parser.add_argument("--root", help="override the manifest's root folder for log paths")
     return parser
 
 
@@ -376,8 +383,8 @@ def fig6_metrics(canonical_tables) -> pd.DataFrame:
         rep = json.loads(rep_path.read_text())
         table = pd.read_csv(path)
         pitch = "theta" if "theta" in table else "theta_est"
-        t = table["t"].to_numpy(float)
-        theta = table[pitch].to_numpy(float)
+        t = table["t"].to_numpy()
+        theta = table[pitch].to_numpy()
         tilt = rep.get("initial_tilt_deg")
         failed = bool(np.max(np.abs(theta)) >= math.pi / 2)
         idx = performance_indices(

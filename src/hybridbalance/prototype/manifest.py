@@ -346,8 +346,7 @@ def parse_manifest(data: Any, manifest_path: str | Path, root: str | Path | None
         delim = item.get("delimiter", "whitespace")
         if delim != "whitespace" and len(delim) != 1:
             raise IngestError(f"{where}: key 'delimiter': expected 'whitespace' or one character, got {delim!r}")
-        header = item.get("header", 0)
-        header_lines = int(header) if not isinstance(header, bool) else (1 if header else 0)
+        header_lines = int(item.get("header", 0))  # true/false count as 1/0 lines, as bool is an int
         lp = Path(os.path.expandvars(item["path"]))
         if not lp.is_absolute():
             lp = root_dir / lp
