@@ -183,7 +183,7 @@ def _add_ingest(sub) -> None:
     p = sub.add_parser("ingest", help="ingest prototype logs listed in a manifest")
     p.add_argument("--manifest", required=True, help="manifest YAML (see hybridbalance.prototype.manifest)")
     p.add_argument("--out", required=True, help="output folder for <label>.csv/.report.json/.rejected.csv")
-    p.add_argument("--root", default=None, help="override the manifest's root folder for log paths")
+    p.add_argument("--root", help="override the manifest's root folder for log paths")
     p.set_defaults(func=_run_ingest)
 
 
