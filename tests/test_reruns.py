@@ -406,8 +406,9 @@ def test_edit_of_a_figure_module_reruns_only_its_figure(work):
 
 def test_edit_of_metrics_reruns_every_job_that_imports_it(work):
     # metrics.py is imported by studies/cases.py (every closed loop, every results table, the
-    # figures of saved runs), prototype/ingest.py (the twin too, through the prototype package)
-    # and audit.py. Not: the linearisation table and Fig. 3, Table 1, Figs. 1/2/4, the errata.
+    # figures of saved runs), prototype/ingest.py and audit.py. Not: the linearisation table and
+    # Fig. 3, Table 1, Figs. 1/2/4, the errata, and the prototype twin (the prototype package
+    # imports none of its modules, so the twin does not load ingest.py).
     with _edited_module(work, "metrics.py"):
         _check(
             work,
@@ -418,7 +419,6 @@ def test_edit_of_metrics_reruns_every_job_that_imports_it(work):
                 "disturbance_run": 4,
                 "timing_trial": 4,
                 "friction_run": 1,
-                "prototype_twin": {"25"},
                 **REACTION,
                 **THRESHOLD_DOWNSTREAM,
                 **ANGLE_DOWNSTREAM,
