@@ -7,6 +7,7 @@ from __future__ import annotations
 import pandas as pd
 import pytest
 
+from hybridbalance import reproduction
 from hybridbalance.reproduction import evaluate_claims
 
 # The settings the rules read (inp.setting); values as in config/config.yaml.
@@ -30,8 +31,20 @@ def _claim(tmp_path, repo, claim_id, cfg=CFG, audit=None, **tables):
     if audit is not None:
         (tmp_path / "results" / "audit").mkdir(parents=True, exist_ok=True)
         pd.DataFrame(audit).to_csv(tmp_path / "results" / "audit" / "paper_consistency.csv", index=False)
-    claims = evaluate_claims(tmp_path / "results", repo / "config/paper", cfg)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(reproduction, "CLAIMS", _only(claim_id))
+        claims = evaluate_claims(tmp_path / "results", repo / "config/paper", cfg)
     return claims[claims["claim_id"] == claim_id].iloc[0]
+
+
+def _not_evaluated(inp):
+    raise FileNotFoundError("not evaluated in this test")
+
+
+def _only(claim_id):
+    """The claim rules with all but ``claim_id``'s replaced: a test runs the one rule it is about (and
+    mutation testing runs a rule's mutants against that rule's tests only)."""
+    return tuple(fn if i == claim_id else _not_evaluated for i, fn in enumerate(reproduction.CLAIMS, start=1))
 
 
 # ------------------------------------------------------------------ claim 1: linearisation mismatch (Fig. 3)
@@ -103,44 +116,91 @@ def test_claim3_unsettled_thresholds(tmp_path, repo, table, verdict, says):
     assert says in c["reason"]
 
 
-def test_claim3_one_of_the_thresholds_is_enough_and_none_is_not_testable(tmp_path, repo):
-    one = _table2("not settled", 2.8493, 1.2, 3.1919)[:1]
-    assert _claim(tmp_path, repo, 3, table2_threshold_indices=one)["verdict"] == "reproduced"
+def test_claim3_needs_every_unsettled_threshold_of_the_paper(tmp_path, repo):
+    one = _table2("not settled", 2.8493, 1.2, 3.1919)[:1]  # agrees at 0.015 rad, says nothing of 0.030 rad
+    c = _claim(tmp_path, repo, 3, table2_threshold_indices=one)
+    assert (c["verdict"], c["reason"]) == ("not testable", "output missing: table2_threshold_indices: no row for 0.03")
     c = _claim(tmp_path, repo, 3, table2_threshold_indices=_table2(1, 0, 1, 0)[2:])
-    assert c["verdict"] == "not testable" and "0.015/0.030 not in table2" in c["reason"]
+    assert c["reason"] == "output missing: table2_threshold_indices: no row for 0.015, 0.03"
 
 
 # ------------------------------------------------------------- claim 4: Eq. 45, theta_opt = a + b rho_m
 
 # The paper: a = 0.212 rad, b = -0.110 rad, R^2 = 0.945; coefficients within 0.02 rad, R^2 at least 0.8.
 
+CLOSE = "slope and intercept within 0.02 rad of Eq. 45"
+DIFFER = "the optimum falls with the mass, but the coefficients differ from Eq. 45"
+RISES = "our optimum does not fall with the mass"
+
 
 @pytest.mark.parametrize(
-    "a, b, r2, verdict, says",
+    "a, b, r2, verdict, why",
     [
-        (0.212, -0.110, 0.945, "reproduced", "within 0.02 rad of Eq. 45"),
-        (0.229, -0.127, 0.81, "reproduced", "within 0.02 rad"),
-        (0.195, -0.093, 0.8, "reproduced", "within 0.02 rad"),  # R^2 at the limit is enough
-        (0.212, -0.110, 0.79, "partly", "falls with the mass"),  # a fit this poor does not show a linear law
-        (0.212, -0.110, "", "partly", "falls with the mass"),
-        (0.235, -0.110, 0.945, "partly", "coefficients differ"),
-        (0.212, -0.135, 0.945, "partly", "coefficients differ"),
-        (0.212, -0.085, 0.945, "partly", "coefficients differ"),
-        (0.122, -0.02, 0.5, "partly", "coefficients differ"),
+        (0.212, -0.110, 0.945, "reproduced", CLOSE),
+        (0.231, -0.129, 0.81, "reproduced", CLOSE),
+        (0.193, -0.091, 0.8, "reproduced", CLOSE),  # R^2 at the limit is enough
+        # a fit this poor does not show a linear law, whatever its coefficients
+        (0.212, -0.110, 0.79, "partly", f"{CLOSE}, but R^2 = 0.790 is below 0.8: the points do not lie on a line"),
+        (0.212, -0.110, "", "partly", f"{CLOSE}, but R^2 =  is below 0.8: the points do not lie on a line"),
+        (0.233, -0.110, 0.945, "partly", DIFFER),
+        (0.191, -0.110, 0.945, "partly", DIFFER),
+        (0.212, -0.131, 0.945, "partly", DIFFER),
+        (0.212, -0.089, 0.945, "partly", DIFFER),
+        (0.122, -0.02, 0.5, "partly", DIFFER),  # the reference run's fit
         # the opposite sign of the paper's slope, with the paper's magnitude and a good fit
-        (0.212, 0.110, 0.945, "not reproduced", "does not fall with the mass"),
-        (-0.212, 0.110, 0.945, "not reproduced", "does not fall with the mass"),
-        (0.212, 0.0, 1.0, "not reproduced", "does not fall with the mass"),
-        (0.1, "", "", "not reproduced", "fit undefined"),
+        (0.212, 0.110, 0.945, "not reproduced", RISES),
+        (-0.212, 0.110, 0.945, "not reproduced", RISES),
+        (0.1, 0.0, "undefined (constant optimum)", "not reproduced", RISES),
+        (
+            "failed",
+            "failed",
+            "failed",
+            "not reproduced",
+            "no fit (intercept failed, slope failed): fewer than two mass factors of Table 4 completed",
+        ),
+        (
+            0.1,
+            "",
+            "",
+            "not reproduced",
+            "no fit (intercept 0.1, slope ): fewer than two mass factors of Table 4 completed",
+        ),
     ],
 )
-def test_claim4_eq45_fit(tmp_path, repo, a, b, r2, verdict, says):
+def test_claim4_eq45_fit(tmp_path, repo, a, b, r2, verdict, why):
     fit = [{"intercept_rad": a, "slope_rad": b, "r_squared": r2, "n_points": 5}]
     c = _claim(tmp_path, repo, 4, eq45_mass_threshold_fit=fit)
     assert c["verdict"] == verdict, c["our_value"]
-    assert says in c["reason"]
-    assert c["paper_value"] == "0.212 - 0.110 rho_m, R^2 = 0.945"
-    assert "only 5 candidates (0.08-0.12 rad" in c["reason"]
+    assert c["reason"].startswith(why + ". The scan has only 5 candidates"), c["reason"]
+
+
+def test_claim4_row(tmp_path, repo):
+    fit = [{"intercept_rad": 0.2123, "slope_rad": -0.1104, "r_squared": 0.9, "n_points": 5}]
+    c = _claim(tmp_path, repo, 4, eq45_mass_threshold_fit=fit)
+    assert dict(c) == {
+        "claim_id": 4,
+        "source": "Eq. 45 / Sect. 3.4.3",
+        "statement": "The optimal threshold falls with the mass factor: theta_opt = 0.212 - 0.110 rho_m, R^2 = 0.945.",
+        "paper_value": "0.212 - 0.110 rho_m, R^2 = 0.945",
+        "our_value": "theta_opt = 0.212 + (-0.110) rho_m, R^2 = 0.900",
+        "verdict": "reproduced",
+        "reason": "slope and intercept within 0.02 rad of Eq. 45. The scan has only 5 candidates (0.08-0.12 rad, "
+        "studies.sensitivity.candidates), so the optimum moves in whole candidate steps and a fit through so few "
+        "points is coarse. Controllers do not know the varied mass (studies.sensitivity.controller_knows_parameters, "
+        "paper silent). u_max = 80.0 N m and sample time 0.02 s are our choices (paper silent).",
+    }
+
+
+def test_claim4_reason_without_a_candidate_grid_and_with_known_parameters(tmp_path, repo):
+    fit = [{"intercept_rad": 0.2123, "slope_rad": -0.1104, "r_squared": 0.9, "n_points": 5}]
+    cfg = {"studies": {"sensitivity": {"controller_knows_parameters": True}}}
+    c = _claim(tmp_path, repo, 4, cfg=cfg, eq45_mass_threshold_fit=fit)
+    assert c["reason"] == (
+        "slope and intercept within 0.02 rad of Eq. 45. The scan has few candidates, so the optimum moves in whole "
+        "candidate steps and a fit through so few points is coarse. Controllers know the varied mass "
+        "(studies.sensitivity.controller_knows_parameters, paper silent). u_max = None N m and sample time None s "
+        "are our choices (paper silent)."
+    )
 
 
 # ------------------------------------------------- claim 5: optimum at or near the lower bound under L changes
@@ -149,33 +209,60 @@ def test_claim4_eq45_fit(tmp_path, repo, a, b, r2, verdict, says):
 
 
 def _table4(l_optima, nominal=0.12):
+    """Our Table 4 with the optima at L x0.8, x0.9, x1.1 and x1.2 given."""
     rows = [{"parameter": "m_p", "factor": f, "optimal_threshold_rad": 0.12} for f in (0.8, 1.2)]
     rows += [{"parameter": "L", "factor": 1.0, "optimal_threshold_rad": nominal}]  # the nominal is not varied
-    return rows + [{"parameter": "L", "factor": f, "optimal_threshold_rad": o} for f, o in zip((0.8, 1.2), l_optima)]
+    return rows + [
+        {"parameter": "L", "factor": f, "optimal_threshold_rad": o} for f, o in zip((0.8, 0.9, 1.1, 1.2), l_optima)
+    ]
 
 
 @pytest.mark.parametrize(
     "optima, verdict",
     [
-        ((0.08, 0.08), "reproduced"),
-        ((0.08, 0.09), "reproduced"),  # one step above the bound is near
-        ((0.08, 0.10), "partly"),
-        ((0.10, 0.12), "not reproduced"),
-        (("not settled", "not settled"), "not reproduced"),
+        ((0.08, 0.08, 0.08, 0.08), "reproduced"),
+        ((0.08, 0.09, 0.08, 0.09), "reproduced"),  # one step above the bound is near
+        ((0.08, 0.10, 0.12, 0.12), "partly"),
+        ((0.08, "not settled", 0.08, 0.08), "partly"),  # an optimum not found is not near the bound
+        ((0.10, 0.12, 0.10, 0.12), "not reproduced"),
+        (("not settled",) * 4, "not reproduced"),
     ],
 )
 def test_claim5_near_the_lower_bound(tmp_path, repo, optima, verdict):
     c = _claim(tmp_path, repo, 5, table4_sensitivity=_table4(optima))
     assert c["verdict"] == verdict, c["our_value"]
-    assert "(<= 0.09 rad)" in c["reason"] and "x0.8" in c["our_value"] and "x1.0" not in c["our_value"]
+    assert c["our_value"] == "; ".join(f"x{f}: {o}" for f, o in zip((0.8, 0.9, 1.1, 1.2), optima))
+
+
+def test_claim5_row(tmp_path, repo):
+    c = _claim(tmp_path, repo, 5, table4_sensitivity=_table4((0.08, 0.09, 0.1, 0.12)))
+    assert dict(c) == {
+        "claim_id": 5,
+        "source": "Table 4 / Sect. 3.4.3",
+        "statement": "Under L variations the optimum lies at or near the lower bound 0.08 rad.",
+        "paper_value": "x0.8: 0.08 rad; x0.9: 0.09 rad; x1.1: 0.08 rad; x1.2: 0.08 rad",
+        "our_value": "x0.8: 0.08; x0.9: 0.09; x1.1: 0.1; x1.2: 0.12",
+        "verdict": "partly",
+        "reason": "'Near' is read as at most 1 step of our candidate grid above the lower bound (<= 0.09 rad). The "
+        "optimum is the J5 minimum of a few-point scan, sensitive to the transient details the paper leaves open. "
+        "u_max = 80.0 N m and sample time 0.02 s are our choices (paper silent).",
+    }
 
 
 def test_claim5_near_is_one_step_of_the_configured_grid(tmp_path, repo):
     cfg = {"studies": {"sensitivity": {"candidates": [0.12, 0.08, 0.10]}}}  # step 0.02 rad, in any order
-    c = _claim(tmp_path, repo, 5, cfg=cfg, table4_sensitivity=_table4((0.10, 0.10)))
+    c = _claim(tmp_path, repo, 5, cfg=cfg, table4_sensitivity=_table4((0.10,) * 4))
     assert c["verdict"] == "reproduced" and "(<= 0.1 rad)" in c["reason"]
-    c = _claim(tmp_path, repo, 5, table4_sensitivity=_table4((0.10, 0.10)))
+    c = _claim(tmp_path, repo, 5, table4_sensitivity=_table4((0.10,) * 4))
     assert c["verdict"] == "not reproduced"
+
+
+def test_claim5_needs_every_l_variation_of_the_paper(tmp_path, repo):
+    c = _claim(tmp_path, repo, 5, table4_sensitivity=_table4((0.08, 0.08)))  # x1.1 and x1.2 missing
+    assert (c["verdict"], c["reason"]) == (
+        "not testable",
+        "output missing: table4_sensitivity: no row for L x1.1, L x1.2",
+    )
 
 
 def test_claim5_needs_a_candidate_grid(tmp_path, repo):

@@ -128,6 +128,14 @@ def _settled(v) -> bool:
     return _num(v) is not None
 
 
+def _require(table: str, have, want) -> None:
+    """A claim is decided on every row the paper reports: a row missing from ``table`` makes it 'not
+    testable' (evaluate_claims), never agreement by omission. ``have``/``want``: row labels."""
+    missing = [w for w in want if w not in set(have)]
+    if missing:
+        raise LookupError(f"{table}: no row for {', '.join(missing)}")
+
+
 def _setting_note(inp: _Inputs) -> str:
     return (
         f"u_max = {inp.setting('simulation.u_max')} N m and sample time {inp.setting('simulation.sample_time')} s "
@@ -173,7 +181,9 @@ def _c2(inp: _Inputs) -> Claim:
     p3 = inp.paper_table("table3_five_index")
     best = p3.iloc[int(np.argmin(p3["five_index_cost"].astype(float)))]
     sel = t3[t3["selected"].astype(str).str.lower() == "true"]
-    ours = float(sel["threshold_rad"].iloc[0]) if len(sel) else float("nan")
+    if sel.empty:
+        raise LookupError("table3_five_index: no row with selected = True")
+    ours = float(sel["threshold_rad"].iloc[0])
     costs = "; ".join(f"{float(a):.3f}: {_fmt(b)}" for a, b in zip(t3["threshold_rad"], t3["five_index_cost"]))
     ok = abs(ours - float(best["threshold_rad"])) < SAME_THRESHOLD_RAD
     reason = (
@@ -197,17 +207,14 @@ def _c3(inp: _Inputs) -> Claim:
     p2 = inp.paper_table("table2_threshold_indices")
     unsettled = p2[p2["settling_time_s"] == ""]  # the paper prints '-' for a run that does not settle
     rows = {_key(r["threshold_rad"]): r for _, r in t2.iterrows()}
+    _require("table2_threshold_indices", rows, [_key(th) for th in unsettled["threshold_rad"]])
     parts, settled_any, near = [], False, []
     for th, paper_e in zip(unsettled["threshold_rad"], unsettled["steady_state_error_deg"]):
-        r = rows.get(_key(th))
-        if r is None:
-            continue
+        r = rows[_key(th)]
         settled_any |= _settled(r["settling_time_s"])
         e = _num(r["steady_state_error_deg"])
         near.append(e is not None and abs(e - float(paper_e)) <= NUMERIC_REL_TOL * float(paper_e))
         parts.append(f"{th}: settling {r['settling_time_s']}, e_ss {_fmt(r['steady_state_error_deg'])} deg")
-    if not parts:
-        raise FileNotFoundError(f"thresholds {'/'.join(unsettled['threshold_rad'])} not in table2")
     if not settled_any and all(near):
         verdict = "reproduced"
     elif not settled_any:
@@ -241,20 +248,29 @@ def _c4(inp: _Inputs) -> Claim:
     r = fit.iloc[0]
     a, b, r2 = _num(r["intercept_rad"]), _num(r["slope_rad"]), _num(r["r_squared"])
     ours = f"theta_opt = {_fmt(a, 3)} + ({_fmt(b, 3)}) rho_m, R^2 = {_fmt(r['r_squared'], 3)}"
-    if b is None:
-        verdict, why = "not reproduced", "our optimum does not vary with the mass factor (fit undefined)"
-    elif (
-        b < 0
-        and a is not None
-        and abs(a - float(pa)) <= EQ45_COEF_TOL_RAD
-        and abs(b - float(pb)) <= EQ45_COEF_TOL_RAD
-        and (r2 or 0) >= FIT_MIN_R2
-    ):
-        verdict, why = "reproduced", f"slope and intercept within {EQ45_COEF_TOL_RAD} rad of Eq. 45"
-    elif b < 0:
-        verdict, why = "partly", "the optimum falls with the mass, but the coefficients differ from Eq. 45"
-    else:
+    close = a is not None and b is not None and max(abs(a - float(pa)), abs(b - float(pb))) <= EQ45_COEF_TOL_RAD
+    if a is None or b is None:
+        verdict, why = (
+            "not reproduced",
+            (
+                f"no fit (intercept {r['intercept_rad']}, slope {r['slope_rad']}): fewer than two mass factors of "
+                "Table 4 completed"
+            ),
+        )
+    elif b >= 0:
         verdict, why = "not reproduced", "our optimum does not fall with the mass"
+    elif not close:
+        verdict, why = "partly", "the optimum falls with the mass, but the coefficients differ from Eq. 45"
+    elif r2 is None or r2 < FIT_MIN_R2:
+        verdict, why = (
+            "partly",
+            (
+                f"slope and intercept within {EQ45_COEF_TOL_RAD} rad of Eq. 45, but R^2 = {_fmt(r['r_squared'], 3)} "
+                f"is below {FIT_MIN_R2}: the points do not lie on a line"
+            ),
+        )
+    else:
+        verdict, why = "reproduced", f"slope and intercept within {EQ45_COEF_TOL_RAD} rad of Eq. 45"
     know = inp.setting("studies.sensitivity.controller_knows_parameters")
     cands = [float(c) for c in inp.setting("studies.sensitivity.candidates", [])]
     scan = (
@@ -291,10 +307,12 @@ def _c5(inp: _Inputs) -> Claim:
     near_limit = float(lower) + NEAR_BOUND_STEPS * float(np.min(np.diff(cands)))
     L = t4[(t4["parameter"] == "L") & (t4["factor"].astype(float) != 1)]
     pL = p4[(p4["parameter"] == "L") & (p4["factor"].astype(float) != 1)]
-    vals = [float(v) for v in L["optimal_threshold_rad"] if _num(v) is not None]
+    _require(
+        "table4_sensitivity", [f"L x{float(f):g}" for f in L["factor"]], [f"L x{float(f):g}" for f in pL["factor"]]
+    )
     ours = "; ".join(f"x{float(f):.1f}: {o}" for f, o in zip(L["factor"], L["optimal_threshold_rad"]))
-    near = [v <= near_limit + SAME_THRESHOLD_RAD for v in vals]
-    verdict = "reproduced" if vals and all(near) else ("partly" if any(near) else "not reproduced")
+    near = [_num(v) is not None and _num(v) <= near_limit + SAME_THRESHOLD_RAD for v in L["optimal_threshold_rad"]]
+    verdict = "reproduced" if all(near) else ("partly" if any(near) else "not reproduced")
     return Claim(
         "Table 4 / Sect. 3.4.3",
         f"Under L variations the optimum lies at or near the lower bound {lower} rad.",
@@ -308,7 +326,15 @@ def _c5(inp: _Inputs) -> Claim:
 
 
 def _large_angle(inp: _Inputs) -> pd.DataFrame:
-    return inp.table("table5_large_angle")
+    """Our Table 5, with a run for every initial angle and controller of the paper's."""
+    t5 = inp.table("table5_large_angle")
+    p5 = inp.paper_table("table5_large_angle")
+
+    def runs(t):
+        return [f"{c} {_key(a)} deg" for a, c in zip(t["initial_angle_deg"], t["controller"])]
+
+    _require("table5_large_angle", runs(t5), runs(p5))
+    return t5
 
 
 def _c6(inp: _Inputs) -> Claim:
@@ -404,11 +430,11 @@ def _c8(inp: _Inputs) -> Claim:
     got = {(r["controller"], float(r["initial_angle_deg"])): r["outcome"] for _, r in t7.iterrows()}
     paper = inp.paper_table("table7_recoverability")
     want = {(r["controller"], float(r["initial_angle_deg"])): r["outcome"] for _, r in paper.iterrows()}
-    match = {k: got.get(k) == v for k, v in want.items() if k in got}
+    _require("table7_recoverability", [f"{c} {a:g} deg" for c, a in got], [f"{c} {a:g} deg" for c, a in want])
     ours = "; ".join(f"{c} {a:g}: {o}" for (c, a), o in sorted(got.items()))
-    hybrid_ok = all(got.get(k) == v for k, v in want.items() if k[0] == "hybrid" and k in got)
-    smc_ok = all(got.get(k) == v for k, v in want.items() if k[0] == "smc" and k in got)
-    verdict = "reproduced" if match and all(match.values()) else ("partly" if hybrid_ok or smc_ok else "not reproduced")
+    hybrid_ok = all(got[k] == v for k, v in want.items() if k[0] == "hybrid")
+    smc_ok = all(got[k] == v for k, v in want.items() if k[0] == "smc")
+    verdict = "reproduced" if hybrid_ok and smc_ok else ("partly" if hybrid_ok or smc_ok else "not reproduced")
     angles = {
         (c, o): sorted(a for (cc, a), oo in want.items() if cc == c and oo == o)
         for c in ("smc", "hybrid")
@@ -468,6 +494,7 @@ def _c9(inp: _Inputs) -> Claim:
     quick, slower = (inp.paper_text(q) for q in ("pulse_quick_recovery_magnitudes", "pulse_slower_recovery_magnitudes"))
     magnitudes = inp.paper_text("pulse_disturbance_magnitudes")
     rows = sorted(((float(r["pulse_force_N"]), r) for _, r in t.iterrows()), key=lambda x: x[0])
+    _require("pulse_disturbance", [f"{f:g} N" for f, _ in rows], [f"{float(m):g} N" for m in magnitudes])
     bounded = all(r["outcome"] not in ("failed",) for _, r in rows)
     rec = {f: _num(r["recovery_time_s"]) for f, r in rows}
     recovered = all(v is not None for v in rec.values())
@@ -510,6 +537,7 @@ def _c10(inp: _Inputs) -> Claim:
     )
     paper = {float(f): float(d) for f, d in zip(forces, deviations)}
     got = {float(r["step_force_N"]): _num(r["max_post_step_deviation_deg"]) for _, r in t.iterrows()}
+    _require("step_disturbance", [f"{f:g} N" for f in got], [f"{f:g} N" for f in paper])
     rel = {f: abs(got[f] - p) / p for f, p in paper.items() if got.get(f) is not None}
     vals = [got[f] for f in sorted(got) if got[f] is not None]
     increasing = bool(np.all(np.diff(vals) > 0)) if len(vals) > 1 else False
@@ -544,6 +572,7 @@ def _c11(inp: _Inputs) -> Claim:
     mus = inp.paper_text("friction_coefficients")
     paper_sd = inp.paper_table("table8_friction")["steady_state_sd_deg"]
     rows = sorted(((float(r["static_friction_coefficient"]), r) for _, r in t.iterrows()), key=lambda x: x[0])
+    _require("table8_friction", [f"mu {mu:g}" for mu, _ in rows], [f"mu {float(mu):g}" for mu in mus])
     no_overturn = all(r["outcome"] == "completed" for _, r in rows)
     sds = {mu: _num(r["steady_state_sd_deg"]) for mu, r in rows}
     hi = max(sds) if sds else None
@@ -675,6 +704,8 @@ def _c12(inp: _Inputs) -> Claim:
 
 def _c13(inp: _Inputs) -> Claim:
     t = inp.table("fig6_prototype_metrics")
+    if t.empty:
+        raise LookupError("fig6_prototype_metrics: no log")
     angles = inp.paper_text("prototype_initial_angles")
     src = set(t["source"].astype(str))
     twin = any("twin" in s for s in src)
@@ -709,6 +740,8 @@ def _c14(inp: _Inputs) -> Claim:
 
     audit = pd.read_csv(inp.results / "audit" / "paper_consistency.csv", keep_default_na=False)
     numeric = audit[audit["verdict"] != "note"]
+    if numeric.empty:
+        raise LookupError("paper_consistency: no derivation checked")
     bad = numeric[numeric["verdict"] != "consistent"]
     notes = audit[audit["verdict"] == "note"]
     ours = f"{len(numeric) - len(bad)}/{len(numeric)} derivations consistent; {len(notes)} notes; errata: " + "; ".join(
@@ -758,7 +791,7 @@ def evaluate_claims(
     for i, fn in enumerate(CLAIMS, start=1):
         try:
             rows.append(fn(inp).row(i))
-        except (FileNotFoundError, KeyError, IndexError) as exc:
+        except (FileNotFoundError, LookupError) as exc:  # LookupError: KeyError, IndexError, a missing row
             rows.append(Claim("-", f"claim {i}", "-", "-", "not testable", f"output missing: {exc}").row(i))
     return pd.DataFrame(rows, columns=CLAIM_COLUMNS)
 
