@@ -1,6 +1,6 @@
-"""Every branch of the claim rules of claims 1, 3-9, 11, 13 and 14, each driven by the smallest hand-made result
-table that reaches it; the paper side is the repository's own config/paper. Claims 2, 10 and 12 (and the case
-of missing outputs) are in test_reproduction.py."""
+"""Every branch of the claim rules of claims 1-11, 13 and 14, each driven by the smallest hand-made result table
+that reaches it, with the exact verdict and reason; the paper side is the repository's own config/paper. Claim 12's
+rule (computation_verdict), the case of missing outputs and the report are in test_reproduction.py."""
 
 from __future__ import annotations
 
@@ -82,6 +82,101 @@ def test_claim1_without_a_range_outside_the_search_interval_is_not_testable(tmp_
     assert _claim(tmp_path, repo, 1, fig3_linearisation_error=table)["verdict"] == "not testable"
 
 
+def test_claim1_row(tmp_path, repo):
+    table = _linearisation([0.000605, 0.1, 1.375], [1, 8.27, 15.68])
+    c = _claim(tmp_path, repo, 1, fig3_linearisation_error=table)
+    assert dict(c) == {
+        "claim_id": 1,
+        "source": "Fig. 3 / Sect. 3.4.1",
+        "statement": "The linearisation mismatch grows with the angular range, with a sharper increase at 0.200 rad.",
+        "paper_value": "trend (no values printed)",
+        "our_value": "max |error| 6.05e-04 ... 0.100 rad/s^2 inside, 1.375 at 0.200 rad; growth per rad 8.27 -> 15.68",
+        "verdict": "reproduced",
+        "reason": "The paper does not define the mismatch metric; ours (max |thetaddot_nl - thetaddot_lin| over a "
+        "theta/thetadot grid with the LQR input, hybridbalance.studies.linearisation) grows as range^3, so the step "
+        "to the range outside the search interval is the steepest. Only the trend is comparable: Fig. 3's values are "
+        "not printed.",
+    }
+
+
+def test_claim1_reads_the_first_range_outside_and_the_last_inside(tmp_path, repo):
+    table = {
+        "range_rad": [0.05, 0.1, 0.15, 0.2, 0.3],
+        "in_search_interval": ["True", "true", "TRUE", "False", "false"],
+        "max_abs_error": [0.001, 0.01, 0.1, 0.5, 2.0],
+        "increase_per_rad": [1, 2, 3, 9, 20],
+    }
+    c = _claim(tmp_path, repo, 1, fig3_linearisation_error=table)
+    assert c["verdict"] == "reproduced"
+    assert (
+        c["our_value"]
+        == "max |error| 1.00e-03 ... 0.100 rad/s^2 inside, 0.500 at 0.200 rad; growth per rad 3.00 -> 9.00"
+    )
+    # the steepest step inside (3) must be below every step outside (9, 20)
+    c = _claim(tmp_path, repo, 1, fig3_linearisation_error={**table, "increase_per_rad": [1, 2, 9, 10, 20]})
+    assert c["verdict"] == "reproduced"
+    c = _claim(tmp_path, repo, 1, fig3_linearisation_error={**table, "increase_per_rad": [1, 2, 3, 9, 2]})
+    assert c["verdict"] == "partly"
+
+
+# --------------------------------------------------------------- claim 2: the J5 optimum (Table 3)
+
+# The paper's Table 3 is smallest at 0.100 rad (J5 = 0.0366).
+J5_REASON = (
+    "J5 is min-max normalised over the candidate set, so the optimum depends on how every candidate's transient and "
+    "steady state come out under our settings: u_max = 80.0 N m and sample time 0.02 s are our choices (paper "
+    "silent); threshold-sweep initial angle 20 deg (paper: 'identical initial conditions', not stated)."
+)
+
+
+def _table3(selected):
+    th = [0.015, 0.03, 0.05, 0.08, 0.1, 0.15]
+    return {
+        "threshold_rad": th,
+        "five_index_cost": [1, 0.9, 0.5, 0.2, 0.1, "failed"],
+        "selected": [t == selected for t in th],
+    }
+
+
+@pytest.mark.parametrize(
+    "selected, verdict, ours, reason",
+    [
+        (0.1, "reproduced", "0.100", "Same optimum. " + J5_REASON),
+        (0.1 + 1e-10, "reproduced", "0.100", "Same optimum. " + J5_REASON),  # the same candidate, read back from text
+        (0.08, "not reproduced", "0.080", J5_REASON),
+    ],
+)
+def test_claim2_optimum(tmp_path, repo, selected, verdict, ours, reason):
+    cfg = {**CFG, "studies": {"threshold": {"initial_angle_deg": 20}}}
+    table = _table3(round(selected, 3))
+    table["threshold_rad"] = [selected if t == round(selected, 3) else t for t in table["threshold_rad"]]
+    c = _claim(tmp_path, repo, 2, cfg=cfg, table3_five_index=table)
+    assert dict(c) == {
+        "claim_id": 2,
+        "source": "Table 3 / Sect. 3.4.2",
+        "statement": "The five-index cost J5 is smallest at theta_sw = 0.100 rad.",
+        "paper_value": "0.100 rad (J5 = 0.0366)",
+        "our_value": f"{ours} rad (J5: 0.015: 1.0000; 0.030: 0.9000; 0.050: 0.5000; 0.080: 0.2000; 0.100: 0.1000; "
+        "0.150: failed)",
+        "verdict": verdict,
+        "reason": reason,
+    }
+
+
+def test_claim2_a_different_optimum_is_not_the_same(tmp_path, repo):
+    table = _table3(0.1)
+    table["threshold_rad"][4] = 0.1 + 1e-8
+    assert _claim(tmp_path, repo, 2, table3_five_index=table)["verdict"] == "not reproduced"
+
+
+def test_claim2_needs_a_selected_threshold(tmp_path, repo):
+    c = _claim(tmp_path, repo, 2, table3_five_index=_table3(None))
+    assert (c["verdict"], c["reason"]) == (
+        "not testable",
+        "output missing: table3_five_index: no row with selected = True",
+    )
+
+
 # ------------------------------------------------------- claim 3: small thresholds do not settle (Table 2)
 
 # The paper's Table 2: 0.015 and 0.030 rad print no settling time and 2.8493 / 3.1919 deg steady-state error.
@@ -122,6 +217,24 @@ def test_claim3_needs_every_unsettled_threshold_of_the_paper(tmp_path, repo):
     assert (c["verdict"], c["reason"]) == ("not testable", "output missing: table2_threshold_indices: no row for 0.03")
     c = _claim(tmp_path, repo, 3, table2_threshold_indices=_table2(1, 0, 1, 0)[2:])
     assert c["reason"] == "output missing: table2_threshold_indices: no row for 0.015, 0.03"
+
+
+def test_claim3_row(tmp_path, repo):
+    c = _claim(tmp_path, repo, 3, table2_threshold_indices=_table2("not settled", 2.9, 1.25, 0.0026))
+    assert dict(c) == {
+        "claim_id": 3,
+        "source": "Table 2 / Sect. 3.4.2",
+        "statement": "Thresholds 0.015 and 0.030 rad do not settle and leave 2.8493 and 3.1919 deg steady-state error.",
+        "paper_value": "not settled; 2.8493 and 3.1919 deg",
+        "our_value": "0.015: settling not settled, e_ss 2.9000 deg; 0.030: settling 1.25, e_ss 0.0026 deg",
+        "verdict": "not reproduced",
+        "reason": "In our implementation the NMPC that stays in charge down to these thresholds regulates to the "
+        "upright without a steady-state offset (Eq. 38 penalises x - x_ref, x_ref = 0, and the prediction model "
+        "equals the plant), so small thresholds do not leave the paper's offset; that offset points to a model-plant "
+        "mismatch or solver setting it does not describe.",
+    }
+    c = _claim(tmp_path, repo, 3, table2_threshold_indices=_table2("not settled", 2.9, "not settled", 3.0))
+    assert (c["verdict"], c["reason"]) == ("reproduced", "Small thresholds keep the NMPC in charge near the upright.")
 
 
 # ------------------------------------------------------------- claim 4: Eq. 45, theta_opt = a + b rho_m
@@ -342,6 +455,97 @@ def test_claim7_nmpc_slowest_and_most_oscillating(tmp_path, repo, settling, sd, 
     assert c["paper_value"].startswith("35 deg: slowest nmpc, largest SD nmpc")  # read from config/paper
 
 
+RANKING_6 = (
+    "Settling times are set by the torque bound and sample time, which the paper does not state (u_max = 80.0 N m "
+    "and sample time 0.02 s are our choices (paper silent)). With Eq. 39's weights (wheel position y weighted 500 "
+    "against pitch 1000, no terminal term, our horizon nmpc.horizon) our NMPC also steers the wheel back towards "
+    "y = 0 during the recovery, which costs pitch settling time (Fig. 5), and the hybrid inherits that transient "
+    "until it hands over to LQR at theta_sw."
+)
+
+
+def test_claim6_row(tmp_path, repo):
+    settling = {"hybrid": [0.7, 1.2, "not settled"], "lqr": 1.0, "nmpc": 3.0}
+    c = _claim(tmp_path, repo, 6, table5_large_angle=_table5(settling, SD))
+    assert dict(c) == {
+        "claim_id": 6,
+        "source": "Table 5 / Sect. 4.3.3",
+        "statement": "The hybrid settles fastest at 35, 40 and 45 deg.",
+        "paper_value": "hybrid 0.6500/0.6662/0.7966 s vs lqr 2.8863/1.1018/0.9424 s vs nmpc 9.0207/9.0207/3.9760 s",
+        "our_value": "35 deg: hybrid 0.700, lqr 1.000, nmpc 3.000; 40 deg: hybrid 1.200, lqr 1.000, nmpc 3.000; "
+        "45 deg: hybrid not settled, lqr 1.000, nmpc 3.000",
+        "verdict": "partly",
+        "reason": RANKING_6,
+    }
+
+
+def test_claim6_an_angle_where_nobody_settles_is_no_win(tmp_path, repo):
+    settling = {"hybrid": [0.7, 0.7, "not settled"], "lqr": [1.0, 1.0, "not settled"], "nmpc": "not settled"}
+    c = _claim(tmp_path, repo, 6, table5_large_angle=_table5(settling, SD))
+    assert (c["verdict"], c["reason"]) == ("partly", RANKING_6)
+    c = _claim(tmp_path, repo, 6, table5_large_angle=_table5({**settling, "hybrid": "not settled"}, SD))
+    assert (c["verdict"], c["reason"]) == ("not reproduced", RANKING_6)
+
+
+@pytest.mark.parametrize("claim_id", [6, 7])
+def test_claims6_and_7_need_every_run_of_the_paper(tmp_path, repo, claim_id):
+    rows = [r for r in _table5({"hybrid": 0.7, "lqr": 1.0, "nmpc": 3.0}, SD) if r["initial_angle_deg"] != 40]
+    rows = [r for r in rows if (r["initial_angle_deg"], r["controller"]) != (45, "lqr")]
+    c = _claim(tmp_path, repo, claim_id, table5_large_angle=rows)
+    assert (c["verdict"], c["reason"]) == (
+        "not testable",
+        "output missing: table5_large_angle: no row for hybrid 40 deg, lqr 40 deg, nmpc 40 deg, lqr 45 deg",
+    )
+
+
+NO_OSCILLATION = (
+    "Our NMPC (prediction model = plant, converged solves at every sample) has no residual oscillation (steady-state "
+    "SD at most {:.4f} deg). The paper's NMPC oscillation (SD up to 1.3004 deg) suggests a model-plant mismatch or "
+    "solver effects it does not describe."
+)
+
+
+def test_claim7_row(tmp_path, repo):
+    sd = {**SD, "nmpc": [0.001, 0.0004, 0.0002]}
+    c = _claim(tmp_path, repo, 7, table5_large_angle=_table5({"hybrid": 0.7, "lqr": 1.0, "nmpc": 3.0}, sd))
+    assert dict(c) == {
+        "claim_id": 7,
+        "source": "Table 5 / Sect. 4.3.3",
+        "statement": "NMPC alone settles slowest, with the largest residual oscillation.",
+        "paper_value": "35 deg: slowest nmpc, largest SD nmpc; 40 deg: slowest nmpc, largest SD nmpc; 45 deg: "
+        "slowest nmpc, largest SD nmpc",
+        "our_value": "35 deg: slowest nmpc, largest SD hybrid; 40 deg: slowest nmpc, largest SD hybrid; 45 deg: "
+        "slowest nmpc, largest SD hybrid",
+        "verdict": "partly",
+        "reason": NO_OSCILLATION.format(0.001),
+    }
+
+
+@pytest.mark.parametrize(
+    "settling, sd, verdict, reason",
+    [
+        # the most oscillating everywhere but slowest at one angle only
+        ({"hybrid": 0.7, "lqr": [1.0, 3.0, 3.0], "nmpc": 2.0}, SD, "partly", "See the per-angle ranking."),
+        # an unsettled SD is no number to quote
+        (
+            {"hybrid": 0.7, "lqr": 1.0, "nmpc": 3.0},
+            {**SD, "nmpc": [0.01, "failed", 0.01]},
+            "partly",
+            "See the per-angle ranking.",
+        ),
+        (
+            {"hybrid": 0.7, "lqr": 1.0, "nmpc": 3.0},
+            {**SD, "nmpc": [0.01, 0.3, 0.02]},
+            "partly",
+            NO_OSCILLATION.format(0.3),
+        ),
+    ],
+)
+def test_claim7_reasons(tmp_path, repo, settling, sd, verdict, reason):
+    c = _claim(tmp_path, repo, 7, table5_large_angle=_table5(settling, sd))
+    assert (c["verdict"], c["reason"]) == (verdict, reason)
+
+
 # ----------------------------------------------------------------------- claim 8: recoverability (Table 7)
 
 
@@ -354,22 +558,78 @@ def _table7(repo, **changed):
     return t
 
 
+BOUND = "Recoverability is decided by the unstated torque bound (our u_max = 80.0 N m)"
+SMC_DESIGN = (
+    "; the paper does not give its SMC design (ours: regular-form sliding surface, hybridbalance.studies.smc_tuning)."
+)
+
+
 @pytest.mark.parametrize(
-    "changed, verdict, says",
+    "changed, verdict, reason",
     [
         ({}, "reproduced", "Same outcomes."),
-        ({"smc_40": "stable", "smc_45": "stable"}, "partly", "our u_max = 80.0 N m"),  # the hybrid's half holds
-        ({"smc_45": "stable"}, "partly", "our u_max"),
-        ({"hybrid_45": "failed"}, "partly", "Same outcomes."),  # the SMC's half holds
-        ({"hybrid_45": "failed", "smc_40": "stable"}, "not reproduced", "our u_max"),
-        ({"hybrid_15": "failed", "smc_15": "failed"}, "not reproduced", "our u_max"),
+        (  # the hybrid's half holds
+            {"smc_40": "stable", "smc_45": "stable"},
+            "partly",
+            "Outcomes differ at smc 40 deg (stable, paper failed); smc 45 deg (stable, paper failed). "
+            f"{BOUND}{SMC_DESIGN}",
+        ),
+        ({"smc_15": "failed"}, "partly", f"Outcomes differ at smc 15 deg (failed, paper stable). {BOUND}{SMC_DESIGN}"),
+        # the SMC's half holds
+        ({"hybrid_45": "failed"}, "partly", f"Outcomes differ at hybrid 45 deg (failed, paper stable). {BOUND}."),
+        (
+            {"hybrid_45": "failed", "smc_40": "stable"},
+            "not reproduced",
+            "Outcomes differ at smc 40 deg (stable, paper failed); hybrid 45 deg (failed, paper stable). "
+            f"{BOUND}{SMC_DESIGN}",
+        ),
     ],
 )
-def test_claim8_outcomes(tmp_path, repo, changed, verdict, says):
+def test_claim8_outcomes(tmp_path, repo, changed, verdict, reason):
     c = _claim(tmp_path, repo, 8, table7_recoverability=_table7(repo, **changed))
-    assert c["verdict"] == verdict, c["our_value"]
-    assert says in c["reason"]
+    assert (c["verdict"], c["reason"]) == (verdict, reason), c["our_value"]
     assert c["paper_value"] == "SMC stable 15/25/35, failed 40/45; hybrid stable at all angles"
+
+
+def test_claim8_row(tmp_path, repo):
+    t7 = _table7(repo, smc_45="stable").astype({"initial_angle_deg": float})  # 15.0 is the paper's 15
+    c = _claim(tmp_path, repo, 8, table7_recoverability=t7.iloc[::-1])
+    assert dict(c) == {
+        "claim_id": 8,
+        "source": "Table 7 / Sect. 4.3.3",
+        "statement": "SMC fails at 40/45 deg and holds at 15/25/35 deg; the hybrid holds at all angles.",
+        "paper_value": "SMC stable 15/25/35, failed 40/45; hybrid stable at all angles",
+        "our_value": "hybrid 15: stable; hybrid 25: stable; hybrid 35: stable; hybrid 40: stable; hybrid 45: stable; "
+        "smc 15: stable; smc 25: stable; smc 35: stable; smc 40: failed; smc 45: stable",
+        "verdict": "partly",
+        "reason": f"Outcomes differ at smc 45 deg (stable, paper failed). {BOUND}{SMC_DESIGN}",
+    }
+
+
+def test_claim8_a_missing_outcome_is_not_agreement(tmp_path, repo):
+    t7 = _table7(repo)
+    t7 = t7[~((t7["controller"] == "smc") & (t7["initial_angle_deg"] >= 40)) & ~(t7["initial_angle_deg"] == 15)]
+    c = _claim(tmp_path, repo, 8, table7_recoverability=t7)
+    assert (c["verdict"], c["reason"]) == (
+        "not testable",
+        "output missing: table7_recoverability: no row for smc 15 deg, smc 40 deg, smc 45 deg, hybrid 15 deg",
+    )
+
+
+def test_claim8_paper_with_a_hybrid_failure(tmp_path, repo):
+    """The statement names the hybrid's angles when the paper's hybrid fails somewhere (a paper table of
+    another configuration: config/paper is read, not assumed)."""
+    paper = tmp_path / "paper"
+    paper.mkdir()
+    t7 = _table7(repo, hybrid_45="failed")
+    t7.to_csv(paper / "table7_recoverability.csv", index=False)
+    (tmp_path / "results" / "tables").mkdir(parents=True)
+    t7.to_csv(tmp_path / "results" / "tables" / "table7_recoverability.csv", index=False)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(reproduction, "CLAIMS", _only(8))
+        c = evaluate_claims(tmp_path / "results", paper, CFG).iloc[7]
+    assert c["statement"] == "SMC fails at 40/45 deg and holds at 15/25/35 deg; the hybrid holds at 15/25/35/40 deg."
+    assert c["verdict"] == "reproduced"
 
 
 @pytest.mark.parametrize(
@@ -379,7 +639,7 @@ def test_claim8_outcomes(tmp_path, repo, changed, verdict, says):
         (
             (30.0, 38.0, 55.0),
             (40.0, 50.0, 60.0),
-            "the paper's pattern (SMC 35-40 deg, hybrid >= 45 deg) holds at [80.0]",
+            "the paper's pattern (SMC 35-40 deg, hybrid >= 45 deg) holds at 80 N m.",
         ),
         ((30.0, 50.0, 60.0), (40.0, 50.0, 60.0), "no swept torque bound gives the paper's pattern"),
         ((30.0, 38.0, 55.0), (40.0, 44.0, 60.0), "no swept torque bound"),  # the hybrid falls short at 80 N m
@@ -433,6 +693,105 @@ def test_claim9_reason_says_when_the_lqr_alone_handled_every_pulse(tmp_path, rep
     assert "theta_sw" not in above["reason"]
 
 
+PULSE_CHOICES = (
+    "Pulse onset 2.0 s, length 0.1 s and the upright initial state are our choices (paper silent); the recovery time "
+    "depends on them."
+)
+
+
+def test_claim9_row(tmp_path, repo):
+    table = _pulses((5.12,) * 4, peak=(3.0, 4.0, 5.0, 5.7))[::-1]  # sorted by force
+    c = _claim(tmp_path, repo, 9, pulse_disturbance=table)
+    assert dict(c) == {
+        "claim_id": 9,
+        "source": "Fig. A1 / Sect. 4.3.5",
+        "statement": "Pulses of 50-80 N stay bounded and recover, more slowly at 70 and 80 N.",
+        "paper_value": "bounded, recovered; slower at 70 and 80 N",
+        "our_value": "50 N: peak 3.00 deg, recovery 5.12 s, recovered; 65 N: peak 4.00 deg, recovery 5.12 s, "
+        "recovered; 70 N: peak 5.00 deg, recovery 5.12 s, recovered; 80 N: peak 5.70 deg, recovery 5.12 s, recovered",
+        "verdict": "partly",
+        "reason": PULSE_CHOICES + " Every pulse's peak (5.70 deg at most) stays below theta_sw = 5.73 deg, so the "
+        "LQR alone handles it and the closed loop is linear: the response scales with the force and the recovery "
+        "time (to a fixed fraction of the peak, studies.pulse.recovery_band_fraction) is the same for every magnitude.",
+    }
+
+
+@pytest.mark.parametrize(
+    "cfg",
+    [
+        {**CFG, "hybrid": {}},  # no threshold to compare with
+        {**CFG, "hybrid": {"theta_sw": "adaptive"}},
+    ],
+)
+def test_claim9_without_a_numeric_threshold_says_nothing_of_it(tmp_path, repo, cfg):
+    c = _claim(tmp_path, repo, 9, cfg=cfg, pulse_disturbance=_pulses((5.12,) * 4))
+    assert c["reason"] == PULSE_CHOICES
+
+
+def test_claim9_an_unmeasured_peak_is_not_below_the_threshold(tmp_path, repo):
+    c = _claim(tmp_path, repo, 9, pulse_disturbance=_pulses((5.12,) * 4, peak=(3.0, 4.0, "failed", 5.0)))
+    assert c["reason"] == PULSE_CHOICES
+
+
+def test_claim9_needs_every_pulse_of_the_paper(tmp_path, repo):
+    c = _claim(tmp_path, repo, 9, pulse_disturbance=_pulses((1.0, 1.1, 1.5, 2.0))[1:3])
+    assert (c["verdict"], c["reason"]) == ("not testable", "output missing: pulse_disturbance: no row for 50 N, 80 N")
+
+
+# ------------------------------------------------------------ claim 10: step disturbances (Sect. 4.3.5)
+
+# The paper: 10/20/30 N give 3.62/5.89/8.11 deg; reproduced within 10 % of every value.
+STEP_REASON = (
+    "The step start (10 deg initial tilt, onset 2.0 s; paper: onset 2 s, initial state not stated) is our choice; the "
+    "post-step peak depends on how far the initial recovery has come at the onset and on the controller's steady "
+    "lean under a constant force (no integral action in Eqs. 37-38). u_max = 80.0 N m and sample time 0.02 s are our "
+    "choices (paper silent)."
+)
+
+
+@pytest.mark.parametrize(
+    "values, verdict",
+    [
+        ((3.7, 5.8, 8.0), "reproduced"),
+        ((3.62 * 1.09, 5.89 * 0.91, 8.11), "reproduced"),
+        ((3.62 * 1.11, 5.89, 8.11), "partly"),  # more than 10 % off, still growing with the force
+        ((3.62, 5.89, 8.11 * 0.89), "partly"),
+        ((1.2, 2.6, 4.0), "partly"),
+        ((1.2, 2.6, 2.6), "not reproduced"),  # as large is not larger
+        ((4.0, 3.0, 2.0), "not reproduced"),
+        ((3.62, "failed", 8.11), "partly"),  # the measured ones still grow
+        (("failed", "failed", 8.11), "not reproduced"),  # one value shows no trend
+    ],
+)
+def test_claim10_step_deviations(tmp_path, repo, values, verdict):
+    cfg = {**CFG, "studies": {"step": {"initial_angle_deg": 10, "onset": 2.0}}}
+    table = {"step_force_N": [30, 10, 20], "max_post_step_deviation_deg": [values[2], values[0], values[1]]}
+    c = _claim(tmp_path, repo, 10, cfg=cfg, step_disturbance=table)
+    assert (c["verdict"], c["reason"]) == (verdict, STEP_REASON), c["our_value"]
+
+
+def test_claim10_row(tmp_path, repo):
+    cfg = {**CFG, "studies": {"step": {"initial_angle_deg": 10, "onset": 2.0}}}
+    table = {"step_force_N": [10, 20, 30], "max_post_step_deviation_deg": [1.2, "failed", 3.991]}
+    c = _claim(tmp_path, repo, 10, cfg=cfg, step_disturbance=table)
+    assert dict(c) == {
+        "claim_id": 10,
+        "source": "Sect. 4.3.5 / Fig. D1",
+        "statement": "Steps of 10, 20 and 30 N give maximum post-step deviations of 3.62, 5.89 and 8.11 deg.",
+        "paper_value": "3.62, 5.89 and 8.11 deg",
+        "our_value": "10 N: 1.20 deg; 20 N: failed deg; 30 N: 3.99 deg",
+        "verdict": "partly",
+        "reason": STEP_REASON,
+    }
+
+
+def test_claim10_needs_every_step_of_the_paper(tmp_path, repo):
+    c = _claim(
+        tmp_path, repo, 10, step_disturbance={"step_force_N": [10, 30], "max_post_step_deviation_deg": [3.6, 8.1]}
+    )
+    assert (c["verdict"], c["reason"]) == ("not testable", "output missing: step_disturbance: no row for 20 N")
+
+
 # ----------------------------------------------------------------------- claim 11: friction (Table 8)
 
 # The paper: no overturn at mu = 0.03/0.10/0.30; larger fluctuation at 0.30 ('larger': at least 1.5 x the others).
@@ -469,29 +828,109 @@ def test_claim11_friction(tmp_path, repo, table, verdict):
     assert "at least 1.5 x" in c["reason"] and "larger steady-state fluctuation at 0.30" in c["statement"]
 
 
+def test_claim11_row(tmp_path, repo):
+    table = _friction((0.0138, 0.0142, 0.0150))[::-1]  # sorted by mu
+    c = _claim(tmp_path, repo, 11, table8_friction=table)
+    assert dict(c) == {
+        "claim_id": 11,
+        "source": "Table 8 / Sect. 4.3.6",
+        "statement": "No overturn at mu = 0.03, 0.10, 0.30; larger steady-state fluctuation at 0.30.",
+        "paper_value": "no overturn; SD 0.0615/0.0850/0.5060 deg",
+        "our_value": "mu 0.03: completed, SD 0.014 deg, slip 0.10 of the time, max motor speed 500 rpm; mu 0.1: "
+        "completed, SD 0.014 deg, slip 0.10 of the time, max motor speed 500 rpm; mu 0.3: completed, SD 0.015 deg, "
+        "slip 0.10 of the time, max motor speed 500 rpm",
+        "verdict": "partly",
+        "reason": "'Larger' is read as at least 1.5 x every other coefficient's SD. Our contact plant is a planar "
+        "pymunk rigid-body model with Coulomb friction (the paper's 'spatial contact model' is not described); initial "
+        "tilt 10 deg is our choice (paper silent). At low mu the available traction mu (m_p + 2 m_w) g is far below "
+        "the commanded force, the wheels spin, and any recovery comes from the motor reaction torque on the body "
+        "(motor speeds far above a real hub motor's), which the paper's model (Eq. 31) does not have.",
+    }
+
+
+def test_claim11_larger_is_against_the_other_measured_sds(tmp_path, repo):
+    # an unmeasured SD elsewhere is left out of the comparison; none measured elsewhere is no evidence
+    c = _claim(tmp_path, repo, 11, table8_friction=_friction(("failed", 0.1, 0.16)))
+    assert c["verdict"] == "reproduced"
+    c = _claim(tmp_path, repo, 11, table8_friction=_friction(("failed", "failed", 0.16)))
+    assert c["verdict"] == "partly"
+
+
+def test_claim11_needs_every_coefficient_of_the_paper(tmp_path, repo):
+    c = _claim(tmp_path, repo, 11, table8_friction=_friction((0.05, 0.375))[:2])
+    assert (c["verdict"], c["reason"]) == ("not testable", "output missing: table8_friction: no row for mu 0.3")
+
+
 # ----------------------------------------------------------------------- claim 13: the prototype (Fig. 6)
 
 
-def _prototype(source, failed):
+def _prototype(source, failed, settling=(4.0, 4.0, 4.0), tilts=(25, 30, 35)):
     return [
-        {"label": f"{a}deg", "source": source, "failed": f, "settling_time_s": 4.0, "steady_state_error_deg": 1.0}
-        for a, f in zip((25, 30, 35), failed)
+        {
+            "label": f"{a}deg",
+            "source": source,
+            "initial_tilt_deg": a,
+            "failed": f,
+            "settling_time_s": t,
+            "steady_state_error_deg": 1.0,
+        }
+        for a, f, t in zip(tilts, failed, settling)
     ]
 
 
+TWIN = (
+    "The paper's prototype logs are not public; these are logs of our simulated prototype twin (hybrid controller "
+    "on a B570-class desktop parameter set with MPU6050-like noise). They show that the method can recover such a "
+    "car, not that the paper's prototype did. Supply lab logs through the manifest (prototype.manifest) to test the "
+    "claim."
+)
+
+
 @pytest.mark.parametrize(
-    "table, verdict, says",
+    "table, verdict, reason",
     [
-        (_prototype("simulated prototype twin", (False,) * 3), "not testable", "logs are not public"),
-        (_prototype("simulated prototype twin", (False, True, False)), "not testable", "logs are not public"),
-        (_prototype("lab log", (False,) * 3), "reproduced", "Lab logs supplied"),
-        (_prototype("lab log", (False, False, True)), "not reproduced", "Lab logs supplied"),
+        (_prototype("simulated prototype twin", (False,) * 3), "not testable", TWIN),
+        (_prototype("simulated prototype twin", (False, True, False)), "not testable", TWIN),
+        # the twin's own tilts (config prototype_twin.initial_tilts_deg) need not be the paper's
+        (_prototype("simulated prototype twin", (False,), tilts=(20,)), "not testable", TWIN),
+        (_prototype("lab log", (False,) * 3), "reproduced", "Lab logs supplied through the manifest."),
+        (
+            _prototype("lab log", ("False", "false", "True")),
+            "not reproduced",
+            "Lab logs supplied through the manifest; 35deg did not recover (failed, or did not settle).",
+        ),
+        (
+            _prototype("lab log", (False,) * 3, settling=("not settled", 4.0, "not settled")),
+            "not reproduced",
+            "Lab logs supplied through the manifest; 25deg and 35deg did not recover (failed, or did not settle).",
+        ),
+        (
+            _prototype("lab log", (False,) * 2, tilts=(25.0, 35.0)),
+            "not testable",
+            "output missing: fig6_prototype_metrics: no row for 30 deg",
+        ),
+        ([], "not testable", "output missing: fig6_prototype_metrics: no row for 25 deg, 30 deg, 35 deg"),
     ],
 )
-def test_claim13_prototype(tmp_path, repo, table, verdict, says):
+def test_claim13_prototype(tmp_path, repo, table, verdict, reason):
+    cols = ["label", "source", "initial_tilt_deg", "failed", "settling_time_s", "steady_state_error_deg"]
+    c = _claim(tmp_path, repo, 13, fig6_prototype_metrics=pd.DataFrame(table, columns=cols))
+    assert (c["verdict"], c["reason"]) == (verdict, reason)
+
+
+def test_claim13_row(tmp_path, repo):
+    table = _prototype("simulated prototype twin", (False,) * 3, settling=(4.71136, "not settled", 3.2))
     c = _claim(tmp_path, repo, 13, fig6_prototype_metrics=table)
-    assert c["verdict"] == verdict and says in c["reason"]
-    assert c["our_value"].endswith("(simulated prototype twin)") == (verdict == "not testable")
+    assert dict(c) == {
+        "claim_id": 13,
+        "source": "Fig. 6 / Sect. 4.3.7",
+        "statement": "The prototype recovers from 25, 30 and 35 deg.",
+        "paper_value": "recovers (figure only)",
+        "our_value": "25deg: settling 4.71136, e_ss 1.00 deg; 30deg: settling not settled, e_ss 1.00 deg; 35deg: "
+        "settling 3.2, e_ss 1.00 deg (simulated prototype twin)",
+        "verdict": "not testable",
+        "reason": TWIN,
+    }
 
 
 # ------------------------------------------------------------------------- claim 14: the paper audit
@@ -514,3 +953,22 @@ def test_claim14_audit(tmp_path, repo, audit, verdict, ours):
     c = _claim(tmp_path, repo, 14, audit=audit)
     assert c["verdict"] == verdict and c["our_value"].startswith(ours)
     assert "E1 Eq. 28" in c["our_value"]  # the errata are listed
+
+
+def test_claim14_row(tmp_path, repo):
+    c = _claim(tmp_path, repo, 14, audit=_audit("consistent", "inconsistent", "note", "consistent"))
+    assert dict(c) == {
+        "claim_id": 14,
+        "source": "Paper audit / Eqs.",
+        "statement": "The paper's derived numbers are consistent with its tables; misprints found in its equations.",
+        "paper_value": "internally consistent (implicitly)",
+        "our_value": "2/3 derivations consistent; 1 notes; errata: E1 Eq. 28 (B_d); E2 Eq. 46 (Hermite-Simpson midpoint)",
+        "verdict": "partly",
+        "reason": "Recomputed from the paper's own tables (results/audit/paper_consistency.csv). The equation "
+        "misprints do not affect the printed results' internal consistency; they are corrected in our implementation.",
+    }
+
+
+def test_claim14_needs_a_checked_derivation(tmp_path, repo):
+    c = _claim(tmp_path, repo, 14, audit=_audit("note"))
+    assert (c["verdict"], c["reason"]) == ("not testable", "output missing: paper_consistency: no derivation checked")

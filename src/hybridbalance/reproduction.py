@@ -432,8 +432,8 @@ def _c8(inp: _Inputs) -> Claim:
     want = {(r["controller"], float(r["initial_angle_deg"])): r["outcome"] for _, r in paper.iterrows()}
     _require("table7_recoverability", [f"{c} {a:g} deg" for c, a in got], [f"{c} {a:g} deg" for c, a in want])
     ours = "; ".join(f"{c} {a:g}: {o}" for (c, a), o in sorted(got.items()))
-    hybrid_ok = all(got[k] == v for k, v in want.items() if k[0] == "hybrid")
-    smc_ok = all(got[k] == v for k, v in want.items() if k[0] == "smc")
+    differ = [k for k, v in want.items() if got[k] != v]
+    hybrid_ok, smc_ok = (all(c != name for c, _ in differ) for name in ("hybrid", "smc"))
     verdict = "reproduced" if hybrid_ok and smc_ok else ("partly" if hybrid_ok or smc_ok else "not reproduced")
     angles = {
         (c, o): sorted(a for (cc, a), oo in want.items() if cc == c and oo == o)
@@ -448,12 +448,16 @@ def _c8(inp: _Inputs) -> Claim:
     pattern_text = f"SMC {max(smc_holds):g}-{min(smc_fails):g} deg, hybrid >= {max(hybrid_holds):g} deg"
     reason = (
         "Same outcomes."
-        if smc_ok
-        else (
-            "Recoverability is decided by the unstated torque bound (our u_max = "
-            f"{inp.setting('simulation.u_max')} N m): the tuned SMC (regular-form sliding surface, "
-            "hybridbalance.studies.smc_tuning) recovers from the paper's failure angles too. "
-            "The paper does not give its SMC design."
+        if not differ
+        else "Outcomes differ at "
+        + "; ".join(f"{c} {a:g} deg ({got[(c, a)]}, paper {want[(c, a)]})" for c, a in differ)
+        + ". Recoverability is decided by the unstated torque bound (our u_max = "
+        + f"{inp.setting('simulation.u_max')} N m)"
+        + (
+            "; the paper does not give its SMC design (ours: regular-form sliding surface, "
+            "hybridbalance.studies.smc_tuning)."
+            if not smc_ok
+            else "."
         )
     )
     try:  # the recoverable-angle-vs-torque study says whether any bound gives the paper's pattern
@@ -471,7 +475,7 @@ def _c8(inp: _Inputs) -> Claim:
             for u in bounds
         )
         reason += f" Largest recoverable angle by bisection ({summary}): " + (
-            f"the paper's pattern ({pattern_text}) holds at {pattern} N m."
+            f"the paper's pattern ({pattern_text}) holds at {_slash(pattern)} N m."
             if pattern
             else f"no swept torque bound gives the paper's pattern ({pattern_text}); both "
             "controllers' limits grow together with u_max."
@@ -536,12 +540,13 @@ def _c10(inp: _Inputs) -> Claim:
         inp.paper_text("step_disturbance_max_post_step_deviation"),
     )
     paper = {float(f): float(d) for f, d in zip(forces, deviations)}
-    got = {float(r["step_force_N"]): _num(r["max_post_step_deviation_deg"]) for _, r in t.iterrows()}
+    cells = {float(r["step_force_N"]): r["max_post_step_deviation_deg"] for _, r in t.iterrows()}
+    got = {f: _num(v) for f, v in cells.items()}
     _require("step_disturbance", [f"{f:g} N" for f in got], [f"{f:g} N" for f in paper])
     rel = {f: abs(got[f] - p) / p for f, p in paper.items() if got.get(f) is not None}
     vals = [got[f] for f in sorted(got) if got[f] is not None]
     increasing = bool(np.all(np.diff(vals) > 0)) if len(vals) > 1 else False
-    ours = "; ".join(f"{f:g} N: {_fmt(v, 2)} deg" for f, v in sorted(got.items()))
+    ours = "; ".join(f"{f:g} N: {_fmt(v, 2)} deg" for f, v in sorted(cells.items()))
     if rel and len(rel) == len(paper) and max(rel.values()) <= NUMERIC_REL_TOL:
         verdict = "reproduced"
     elif increasing:
@@ -704,17 +709,20 @@ def _c12(inp: _Inputs) -> Claim:
 
 def _c13(inp: _Inputs) -> Claim:
     t = inp.table("fig6_prototype_metrics")
-    if t.empty:
-        raise LookupError("fig6_prototype_metrics: no log")
     angles = inp.paper_text("prototype_initial_angles")
-    src = set(t["source"].astype(str))
-    twin = any("twin" in s for s in src)
-    ok = all(str(r["failed"]).lower() == "false" for _, r in t.iterrows())
+    twin = any("twin" in s for s in t["source"].astype(str))
+    if not twin:  # lab logs decide the claim: one at every initial angle of Fig. 6
+        tilts = [f"{_key(a)} deg" for a in t["initial_tilt_deg"]]
+        _require("fig6_prototype_metrics", tilts, [f"{_key(a)} deg" for a in angles])
+    # recovered: not failed, and back within the tolerance band (settled)
+    lost = [
+        r["label"] for _, r in t.iterrows() if str(r["failed"]).lower() != "false" or not _settled(r["settling_time_s"])
+    ]
     ours = "; ".join(
         f"{r['label']}: settling {r['settling_time_s']}, e_ss {_fmt(r['steady_state_error_deg'], 2)} deg"
         for _, r in t.iterrows()
     )
-    verdict = "not testable" if twin else ("reproduced" if ok else "not reproduced")
+    verdict = "not testable" if twin else ("not reproduced" if lost else "reproduced")
     reason = (
         (
             "The paper's prototype logs are not public; these are logs of our simulated prototype twin (hybrid "
@@ -723,7 +731,8 @@ def _c13(inp: _Inputs) -> Claim:
             "(prototype.manifest) to test the claim."
         )
         if twin
-        else "Lab logs supplied through the manifest."
+        else "Lab logs supplied through the manifest"
+        + (f"; {_and(lost)} did not recover (failed, or did not settle)." if lost else ".")
     )
     return Claim(
         "Fig. 6 / Sect. 4.3.7",
