@@ -35,9 +35,46 @@ def _claim(df, i):
 
 def test_missing_outputs_are_not_testable_and_named(tmp_path, repo):
     claims = evaluate_claims(_tables(tmp_path), repo / "config/paper", {})
-    assert list(claims.columns) == CLAIM_COLUMNS and len(claims) == 14
-    assert (claims["verdict"] == "not testable").all()
-    assert "table3_five_index.csv" in _claim(claims, 2)["reason"]
+    t = tmp_path / "results" / "tables"
+    missing = [
+        *(f"{t}/{n}.csv" for n in ("fig3_linearisation_error", "table3_five_index", "table2_threshold_indices")),
+        *(f"{t}/{n}.csv" for n in ("eq45_mass_threshold_fit", "table4_sensitivity", "table5_large_angle")),
+        *(f"{t}/{n}.csv" for n in ("table5_large_angle", "table7_recoverability", "pulse_disturbance")),
+        *(f"{t}/{n}.csv" for n in ("step_disturbance", "table8_friction")),
+        "the large-angle runs of NMPC alone and of the hybrid (results/runs/initial_angle)",
+        f"{t}/fig6_prototype_metrics.csv",
+        f"[Errno 2] No such file or directory: '{tmp_path}/results/audit/paper_consistency.csv'",
+    ]
+    assert claims.to_dict("records") == [
+        {
+            "claim_id": i,
+            "source": "-",
+            "statement": f"claim {i}",
+            "paper_value": "-",
+            "our_value": "-",
+            "verdict": "not testable",
+            "reason": f"output missing: {m}",
+        }
+        for i, m in enumerate(missing, start=1)
+    ]
+
+
+def test_a_missing_column_is_not_testable_and_named(tmp_path, repo):
+    res = _tables(tmp_path, table8_friction={"static_friction_coefficient": [0.03, 0.1, 0.3]})
+    c = _claim(evaluate_claims(res, repo / "config/paper", {}), 11)
+    assert (c["verdict"], c["reason"]) == ("not testable", "output missing: 'outcome'")
+
+
+def test_a_paper_quantity_the_report_needs_is_named(tmp_path):
+    paper = tmp_path / "paper"
+    _csv(
+        paper / "text_results.csv", {"quantity": ["timing_mean_nmpc"], "value": ["48.04"], "unit": "min", "where": "-"}
+    )
+    with pytest.raises(ValueError) as err:
+        evaluate_claims(_tables(tmp_path), paper, {})
+    assert str(err.value) == (
+        f"{paper}/text_results.csv: no row with quantity 'timing_mean_hybrid', which the reproduction report needs"
+    )
 
 
 def _csv(path: Path, columns: dict) -> None:
@@ -429,18 +466,29 @@ def _work(*rows):
     return pd.DataFrame([dict(zip(cols, r)) for r in rows], columns=cols)
 
 
+FEWER_BOTH = "the hybrid needs fewer NMPC solves and fewer solver iterations at every angle"
+FEWER_ONE = (
+    "the hybrid needs fewer NMPC solves or fewer solver iterations, not both at every angle: each return to NMPC "
+    "after an LQR stretch starts cold from a stale plan"
+)
+NOT_FEWER = "the hybrid needs as many NMPC solves and solver iterations as NMPC alone, or more"
+
+
 @pytest.mark.parametrize(
-    "rows, verdict",
+    "rows, verdict, ours, why",
     [
         # fewer solves and fewer iterations at both angles
         (
             [
                 (35, "nmpc", "completed", 100, 300),
                 (35, "hybrid", "completed", 20, 120),
-                (45, "nmpc", "completed", 100, 320),
                 (45, "hybrid", "completed", 30, 150),
+                (45, "nmpc", "completed", 100, 320),
             ],
             "reproduced",
+            "35 deg: NMPC alone 100 solves, 300 iterations; hybrid 20 solves, 120 iterations (iteration ratio 0.40); "
+            "45 deg: NMPC alone 100 solves, 320 iterations; hybrid 30 solves, 150 iterations (iteration ratio 0.47)",
+            FEWER_BOTH,
         ),
         # fewer solves, but the cold restarts cost more iterations at 45 deg
         (
@@ -451,21 +499,61 @@ def _work(*rows):
                 (45, "hybrid", "completed", 60, 240),
             ],
             "partly",
+            "35 deg: NMPC alone 100 solves, 300 iterations; hybrid 20 solves, 120 iterations (iteration ratio 0.40); "
+            "45 deg: NMPC alone 100 solves, 200 iterations; hybrid 60 solves, 240 iterations (iteration ratio 1.20)",
+            FEWER_ONE,
+        ),
+        # as many solves, fewer iterations at one angle only
+        (
+            [(40, "nmpc", "completed", 100, 300), (40, "hybrid", "completed", 100, 299)],
+            "partly",
+            "40 deg: NMPC alone 100 solves, 300 iterations; hybrid 100 solves, 299 iterations (iteration ratio 1.00)",
+            FEWER_ONE,
+        ),
+        (
+            [(40, "nmpc", "completed", 100, 300), (40, "hybrid", "completed", 99, 300)],
+            "partly",
+            "40 deg: NMPC alone 100 solves, 300 iterations; hybrid 99 solves, 300 iterations (iteration ratio 1.00)",
+            FEWER_ONE,
         ),
         # the hybrid never hands over: as much work as NMPC alone
-        ([(45, "nmpc", "completed", 100, 300), (45, "hybrid", "completed", 100, 300)], "not reproduced"),
+        (
+            [(45, "nmpc", "completed", 100, 300), (45, "hybrid", "completed", 100, 300)],
+            "not reproduced",
+            "45 deg: NMPC alone 100 solves, 300 iterations; hybrid 100 solves, 300 iterations (iteration ratio 1.00)",
+            NOT_FEWER,
+        ),
+        # a solver that reports no iterations: the solves alone are quoted
+        (
+            [(45, "nmpc", "completed", 100, 0), (45, "hybrid", "completed", 20, 0)],
+            "partly",
+            "45 deg: NMPC alone 100 solves, hybrid 20",
+            FEWER_ONE,
+        ),
         # NMPC alone overturned: no like-for-like pair (its short run is not less work by merit)
-        ([(45, "nmpc", "failed", 10, 40), (45, "hybrid", "completed", 30, 150)], "not testable"),
-        ([(45, "hybrid", "completed", 30, 150)], "not testable"),
+        (
+            [(45, "nmpc", "failed", 10, 40), (45, "hybrid", "completed", 30, 150)],
+            "not testable",
+            "not compared: 45 deg (hybrid completed, nmpc failed)",
+            "no initial angle where both NMPC alone and the hybrid completed the run",
+        ),
+        (
+            [(45, "nmpc", "completed", 10, 40), (45, "hybrid", "overturned", 30, 150)],
+            "not testable",
+            "not compared: 45 deg (hybrid overturned, nmpc completed)",
+            "no initial angle where both NMPC alone and the hybrid completed the run",
+        ),
+        (
+            [(45, "hybrid", "completed", 30, 150), (35.5, "nmpc", "completed", 30, 150)],
+            "not testable",
+            "not compared: 35.5 deg (nmpc completed), 45 deg (hybrid completed)",
+            "no initial angle where both NMPC alone and the hybrid completed the run",
+        ),
+        ([], "not testable", "", "no initial angle where both NMPC alone and the hybrid completed the run"),
     ],
 )
-def test_claim12_rule(rows, verdict):
-    got, ours, why = computation_verdict(_work(*rows))
-    assert got == verdict, (ours, why)
-    if verdict != "not testable":
-        assert "solves" in ours and "iterations" in ours
-    else:
-        assert "not compared: 45 deg" in ours
+def test_claim12_rule(rows, verdict, ours, why):
+    assert computation_verdict(_work(*rows)) == (verdict, ours, why)
 
 
 def test_claim12_a_failed_pair_is_left_out_of_the_comparison():
@@ -477,7 +565,11 @@ def test_claim12_a_failed_pair_is_left_out_of_the_comparison():
             (45, "hybrid", "completed", 30, 150),
         )
     )
-    assert got == "reproduced" and "not compared: 45 deg (hybrid completed, nmpc failed)" in ours
+    assert got == "reproduced"
+    assert ours == (
+        "35 deg: NMPC alone 100 solves, 300 iterations; hybrid 20 solves, 120 iterations (iteration ratio 0.40); "
+        "not compared: 45 deg (hybrid completed, nmpc failed)"
+    )
 
 
 def _save_run(d: Path, controller: str, angle: float, modes: list[str], iterations: int, outcome="completed"):
@@ -523,7 +615,18 @@ def test_claim12_counts_saved_runs(tmp_path, repo):
         },
     ]
     claims = evaluate_claims(_tables(tmp_path), repo / "config/paper", {}, runs)
-    c12 = _claim(claims, 12)
-    assert c12["verdict"] == "reproduced"
-    assert "NMPC alone 5 solves, 40 iterations; hybrid 2 solves, 25 iterations" in c12["our_value"]
-    assert c12["paper_value"].startswith("35.00 / 48.04 min")  # read from config/paper/text_results.csv
+    assert dict(_claim(claims, 12)) == {
+        "claim_id": 12,
+        "source": "Table B1 / Sect. 4.3.4",
+        "statement": "The hybrid needs less computation than NMPC alone.",
+        "paper_value": "35.00 / 48.04 min = 0.73 (wall clock)",  # read from config/paper/text_results.csv
+        "our_value": "45 deg: NMPC alone 5 solves, 40 iterations; hybrid 2 solves, 25 iterations "
+        "(iteration ratio 0.62)",
+        "verdict": "reproduced",
+        "reason": "the hybrid needs fewer NMPC solves and fewer solver iterations at every angle. Decided on the "
+        "solver's work in the Table 5 runs (same scenarios for both controllers), counted, not timed, so the verdict "
+        "is the same in every run; the LQR samples (one matrix-vector product each) are not counted. Our controller "
+        "computation time on this machine, the paper's measure, is in Table B1 (results/tables/tableB1_timing.csv, "
+        "paper_figures/tableB1_timing.md) and not quoted here because wall-clock times differ between identical "
+        "runs. The paper's absolute minutes (Simulink) are not comparable.",
+    }
