@@ -962,7 +962,8 @@ def test_claim14_row(tmp_path, repo):
         "source": "Paper audit / Eqs.",
         "statement": "The paper's derived numbers are consistent with its tables; misprints found in its equations.",
         "paper_value": "internally consistent (implicitly)",
-        "our_value": "2/3 derivations consistent; 1 notes; errata: E1 Eq. 28 (B_d); E2 Eq. 46 (Hermite-Simpson midpoint)",
+        "our_value": "2/3 derivations consistent; 1 notes; errata: E1 Eq. 28 (B_d); E2 Eq. 46 "
+        "(Hermite-Simpson midpoint)",
         "verdict": "partly",
         "reason": "Recomputed from the paper's own tables (results/audit/paper_consistency.csv). The equation "
         "misprints do not affect the printed results' internal consistency; they are corrected in our implementation.",
