@@ -366,7 +366,7 @@ def _c6(inp: _Inputs) -> Claim:
         else "Same ranking."
     )
     paper = " vs ".join(
-        f"{c} " + "/".join(g["settling_time_s"]) + " s" for c, g in p5.groupby("controller", sort=False)
+        f"{c} " + "/".join(g["settling_time_s"]) + " s" for c, g in p5.groupby("controller")
     )
     return Claim(
         "Table 5 / Sect. 4.3.3",
@@ -382,7 +382,7 @@ def _slowest_and_most_oscillating(t5: pd.DataFrame) -> list[tuple[str, str, str]
     """Per initial angle of a Table 5: (angle, controller settling slowest, controller with the largest
     steady-state SD); a run that does not settle counts as slowest."""
     out = []
-    for ang, g in t5.groupby("initial_angle_deg", sort=False):
+    for ang, g in t5.groupby("initial_angle_deg"):
         ts = {c: (_num(v) if _num(v) is not None else math.inf) for c, v in zip(g["controller"], g["settling_time_s"])}
         sd = {
             c: (_num(v) if _num(v) is not None else math.inf) for c, v in zip(g["controller"], g["steady_state_sd_deg"])
