@@ -721,6 +721,7 @@ def test_claim9_row(tmp_path, repo):
     [
         {**CFG, "hybrid": {}},  # no threshold to compare with
         {**CFG, "hybrid": {"theta_sw": "adaptive"}},
+        {**CFG, "hybrid": None},  # a section left empty in YAML
     ],
 )
 def test_claim9_without_a_numeric_threshold_says_nothing_of_it(tmp_path, repo, cfg):

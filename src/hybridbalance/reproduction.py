@@ -365,9 +365,7 @@ def _c6(inp: _Inputs) -> Claim:
         if not all(wins)
         else "Same ranking."
     )
-    paper = " vs ".join(
-        f"{c} " + "/".join(g["settling_time_s"]) + " s" for c, g in p5.groupby("controller")
-    )
+    paper = " vs ".join(f"{c} " + "/".join(g["settling_time_s"]) + " s" for c, g in p5.groupby("controller"))
     return Claim(
         "Table 5 / Sect. 4.3.3",
         f"The hybrid settles fastest at {_and(angles)} deg.",
