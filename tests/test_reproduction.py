@@ -17,6 +17,7 @@ from hybridbalance.reproduction import (
     computation_verdict,
     evaluate_claims,
     nmpc_work,
+    side_by_side,
     write_report,
 )
 
@@ -155,7 +156,7 @@ def _report_inputs(root: Path) -> tuple[Path, Path, list]:
         "initial_angle_deg": [35, 35],
         "controller": ["hybrid", "lqr"],
         "settling_time_s": [0.5, "not settled"],
-        "steady_state_error_deg": [0.01, 2.0],
+        "steady_state_error_deg": [0.01, "N/A"],
         "outcome": ["completed", "failed"],
     }
     _csv(t / "table5_large_angle.csv", t5)
@@ -342,7 +343,7 @@ The paper's Eq. 31 applies the wheel torque to the wheels only. Our pymunk conta
 | initial_angle_deg | controller | settling_time_s (paper model) | steady_state_error_deg (paper model) | outcome (paper model) | settling_time_s (reaction torque) | steady_state_error_deg (reaction torque) | outcome (reaction torque) |
 | --- | --- | --- | --- | --- | --- | --- | --- |
 | 35 | hybrid | 0.5 | 0.01 | completed | 0.6 | 0.01 | completed |
-| 35 | lqr | not settled | 2 | failed | N/A | 2 | completed |
+| 35 | lqr | not settled | N/A | failed | N/A | N/A | completed |
 
 ### table7_recoverability (`results/tables/table7_recoverability_reaction_torque.csv`)
 
@@ -659,6 +660,32 @@ def test_claim12_counts_saved_runs(tmp_path, repo):
         "computation time on this machine, the paper's measure, is in Table B1 (results/tables/tableB1_timing.csv, "
         "paper_figures/tableB1_timing.md) and not quoted here because wall-clock times differ between identical "
         "runs. The paper's absolute minutes (Simulink) are not comparable.",
+    }
+
+
+def test_side_by_side_keeps_the_cells_as_printed(tmp_path):
+    paper = tmp_path / "paper"
+    _csv(
+        paper / "table8_friction.csv",
+        {"static_friction_coefficient": ["0.10", "0.03"], "overturned": ["False", "False"], "sd": ["0.0850", "N/A"]},
+    )
+    res = _tables(
+        tmp_path,
+        table8_friction={
+            "static_friction_coefficient": [0.03, 0.1, 0.3],
+            "overturned": [False, True, False],
+            "sd": [0.014, 1, "nan"],
+            "outcome": ["completed", "failed", "completed"],
+        },
+    )
+    merged = side_by_side("table8_friction", res, paper, ["static_friction_coefficient"])
+    assert merged.fillna("(no row)").to_dict("list") == {
+        "static_friction_coefficient": ["0.03", "0.1", "0.3"],
+        "overturned (paper)": ["False", "False", "(no row)"],
+        "sd (paper)": ["N/A", "0.0850", "(no row)"],
+        "overturned (ours)": ["False", "True", "False"],
+        "sd (ours)": ["0.014", "1", "nan"],
+        "outcome": ["completed", "failed", "completed"],
     }
 
 
