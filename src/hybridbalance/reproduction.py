@@ -497,7 +497,7 @@ def _c9(inp: _Inputs) -> Claim:
     magnitudes = inp.paper_text("pulse_disturbance_magnitudes")
     rows = sorted(((float(r["pulse_force_N"]), r) for _, r in t.iterrows()), key=lambda x: x[0])
     _require("pulse_disturbance", [f"{f:g} N" for f, _ in rows], [f"{float(m):g} N" for m in magnitudes])
-    bounded = all(r["outcome"] not in ("failed",) for _, r in rows)
+    bounded = all(r["outcome"] != "failed" for _, r in rows)
     rec = {f: _num(r["recovery_time_s"]) for f, r in rows}
     recovered = all(v is not None for v in rec.values())
     low = [rec[f] for f in rec if _key(f) in {_key(q) for q in quick} and rec[f] is not None]
@@ -514,7 +514,7 @@ def _c9(inp: _Inputs) -> Claim:
     )
     peaks = [_num(r["peak_deviation_deg"]) for _, r in rows]
     theta_sw = _num(inp.setting("hybrid.theta_sw"))
-    if theta_sw is not None and peaks and all(p is not None and p < math.degrees(theta_sw) for p in peaks):
+    if theta_sw is not None and all(p is not None and p < math.degrees(theta_sw) for p in peaks):
         reason += (
             f" Every pulse's peak ({max(peaks):.2f} deg at most) stays below theta_sw = {math.degrees(theta_sw):.2f}"
             " deg, so the LQR alone handles it and the closed loop is linear: the response scales with the "
@@ -545,7 +545,7 @@ def _c10(inp: _Inputs) -> Claim:
     vals = [got[f] for f in sorted(got) if got[f] is not None]
     increasing = bool(np.all(np.diff(vals) > 0)) if len(vals) > 1 else False
     ours = "; ".join(f"{f:g} N: {_fmt(v, 2)} deg" for f, v in sorted(cells.items()))
-    if rel and len(rel) == len(paper) and max(rel.values()) <= NUMERIC_REL_TOL:
+    if len(rel) == len(paper) and max(rel.values()) <= NUMERIC_REL_TOL:
         verdict = "reproduced"
     elif increasing:
         verdict = "partly"
@@ -578,11 +578,9 @@ def _c11(inp: _Inputs) -> Claim:
     _require("table8_friction", [f"mu {mu:g}" for mu, _ in rows], [f"mu {float(mu):g}" for mu in mus])
     no_overturn = all(r["outcome"] == "completed" for _, r in rows)
     sds = {mu: _num(r["steady_state_sd_deg"]) for mu, r in rows}
-    hi = max(sds) if sds else None
+    hi = max(sds)
     others = [v for m, v in sds.items() if m != hi and v is not None]
-    larger_at_high = bool(
-        hi is not None and sds[hi] is not None and others and sds[hi] >= LARGER_SD_FACTOR * max(others)
-    )
+    larger_at_high = bool(sds[hi] is not None and others and sds[hi] >= LARGER_SD_FACTOR * max(others))
     ours = "; ".join(
         f"mu {mu:g}: {r['outcome']}, SD {_fmt(r['steady_state_sd_deg'], 3)} deg, slip "
         f"{_fmt(r['slip_time_fraction'], 2)} of the time, max motor speed "
