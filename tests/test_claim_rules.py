@@ -379,8 +379,17 @@ def test_claim5_needs_every_l_variation_of_the_paper(tmp_path, repo):
 
 
 def test_claim5_needs_a_candidate_grid(tmp_path, repo):
-    with pytest.raises(ValueError, match="studies.sensitivity.candidates needs at least two"):
-        _claim(tmp_path, repo, 5, cfg={}, table4_sensitivity=_table4((0.08, 0.08)))
+    with pytest.raises(ValueError) as err:
+        cfg = {"studies": {"sensitivity": {"candidates": [0.1]}}}
+        _claim(tmp_path, repo, 5, cfg=cfg, table4_sensitivity=_table4((0.08,) * 4))
+    assert str(err.value) == (
+        "config: studies.sensitivity.candidates needs at least two values (the reproduction report reads the scan "
+        "step from them), got [0.1]"
+    )
+    # two candidates are a grid (the test configuration's)
+    cfg = {"studies": {"sensitivity": {"candidates": [0.09, 0.1]}}}
+    c = _claim(tmp_path, repo, 5, cfg=cfg, table4_sensitivity=_table4((0.09,) * 4))
+    assert c["verdict"] == "reproduced" and "(<= 0.09 rad)" in c["reason"]
 
 
 # ------------------------------------------------ claims 6 and 7: ranking of the large-angle runs (Table 5)
@@ -632,17 +641,29 @@ def test_claim8_paper_with_a_hybrid_failure(tmp_path, repo):
     assert c["verdict"] == "reproduced"
 
 
+SWEEP = (
+    "Largest recoverable angle by bisection (40 N m: SMC {}, hybrid {} deg; 80 N m: SMC {}, hybrid {} deg; 120 N m: "
+    "SMC {}, hybrid {} deg): "
+)
+PATTERN = "the paper's pattern (SMC 35-40 deg, hybrid >= 45 deg)"
+
+
 @pytest.mark.parametrize(
     "smc, hybrid, says",
     [
         # the paper's pattern: SMC recovers 35 deg but not 40, the hybrid 45 deg
+        ((30.0, 38.0, 55.0), (40.0, 50.0, 60.0), f"{PATTERN} holds at 80 N m."),
+        ((35.0, 38.0, 40.0), (45.0, 50.0, 60.0), f"{PATTERN} holds at 40/80 N m."),  # both limits reached exactly
         (
-            (30.0, 38.0, 55.0),
+            (30.0, 50.0, 60.0),
             (40.0, 50.0, 60.0),
-            "the paper's pattern (SMC 35-40 deg, hybrid >= 45 deg) holds at 80 N m.",
+            f"no swept torque bound gives {PATTERN}; both controllers' limits grow together with u_max.",
         ),
-        ((30.0, 50.0, 60.0), (40.0, 50.0, 60.0), "no swept torque bound gives the paper's pattern"),
-        ((30.0, 38.0, 55.0), (40.0, 44.0, 60.0), "no swept torque bound"),  # the hybrid falls short at 80 N m
+        (  # the hybrid falls short at 80 N m
+            (30.0, 38.0, 55.0),
+            (40.0, 44.9, 60.0),
+            f"no swept torque bound gives {PATTERN}; both controllers' limits grow together with u_max.",
+        ),
     ],
 )
 def test_claim8_torque_sweep_says_where_the_pattern_holds(tmp_path, repo, smc, hybrid, says):
@@ -653,7 +674,11 @@ def test_claim8_torque_sweep_says_where_the_pattern_holds(tmp_path, repo, smc, h
     ]
     t7 = _table7(repo, smc_40="stable", smc_45="stable")
     c = _claim(tmp_path, repo, 8, table7_recoverability=t7, recoverable_angle_vs_torque=sweep)
-    assert c["verdict"] == "partly" and says in c["reason"]
+    assert c["verdict"] == "partly"
+    assert c["reason"] == (
+        "Outcomes differ at smc 40 deg (stable, paper failed); smc 45 deg (stable, paper failed). "
+        f"{BOUND}{SMC_DESIGN} " + SWEEP.format(*(f"{v:.1f}" for pair in zip(smc, hybrid) for v in pair)) + says
+    )
 
 
 # --------------------------------------------------------------------- claim 9: pulse disturbances (Fig. A1)
@@ -759,6 +784,7 @@ STEP_REASON = (
         ((3.62, 5.89, 8.11 * 0.89), "partly"),
         ((1.2, 2.6, 4.0), "partly"),
         ((1.2, 2.6, 2.6), "not reproduced"),  # as large is not larger
+        ((1.2, 1.5, 1.9), "partly"),  # larger by less than a degree is larger
         ((4.0, 3.0, 2.0), "not reproduced"),
         ((3.62, "failed", 8.11), "partly"),  # the measured ones still grow
         (("failed", "failed", 8.11), "not reproduced"),  # one value shows no trend
