@@ -4,6 +4,7 @@ rule (computation_verdict), the case of missing outputs and the report are in te
 
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -360,6 +361,13 @@ def test_claim5_row(tmp_path, repo):
         "optimum is the J5 minimum of a few-point scan, sensitive to the transient details the paper leaves open. "
         "u_max = 80.0 N m and sample time 0.02 s are our choices (paper silent).",
     }
+
+
+def test_claim5_near_includes_its_limit(tmp_path, repo):
+    # the limit 0.09 rad, plus the slack that makes a threshold read back from CSV text the same candidate
+    at_limit = 0.08 + min(np.diff(CFG["studies"]["sensitivity"]["candidates"])) + 1e-9
+    c = _claim(tmp_path, repo, 5, table4_sensitivity=_table4((at_limit,) * 4))
+    assert c["verdict"] == "reproduced"
 
 
 def test_claim5_near_is_one_step_of_the_configured_grid(tmp_path, repo):
@@ -780,6 +788,7 @@ STEP_REASON = (
     [
         ((3.7, 5.8, 8.0), "reproduced"),
         ((3.62 * 1.09, 5.89 * 0.91, 8.11), "reproduced"),
+        ((3.62, 5.89, 8.921), "reproduced"),  # |8.921 - 8.11| / 8.11 is 0.1 exactly: within 10 %
         ((3.62 * 1.11, 5.89, 8.11), "partly"),  # more than 10 % off, still growing with the force
         ((3.62, 5.89, 8.11 * 0.89), "partly"),
         ((1.2, 2.6, 4.0), "partly"),
