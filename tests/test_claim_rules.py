@@ -4,6 +4,8 @@ rule (computation_verdict), the case of missing outputs and the report are in te
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -541,6 +543,7 @@ def test_claim7_row(tmp_path, repo):
 @pytest.mark.parametrize(
     "settling, sd, verdict, reason",
     [
+        ({"hybrid": 0.7, "lqr": 1.0, "nmpc": 3.0}, SD, "reproduced", "Same ranking."),
         # the most oscillating everywhere but slowest at one angle only
         ({"hybrid": 0.7, "lqr": [1.0, 3.0, 3.0], "nmpc": 2.0}, SD, "partly", "See the per-angle ranking."),
         # an unsettled SD is no number to quote
@@ -759,6 +762,12 @@ def test_claim9_row(tmp_path, repo):
 )
 def test_claim9_without_a_numeric_threshold_says_nothing_of_it(tmp_path, repo, cfg):
     c = _claim(tmp_path, repo, 9, cfg=cfg, pulse_disturbance=_pulses((5.12,) * 4))
+    assert c["reason"] == PULSE_CHOICES
+
+
+def test_claim9_a_peak_at_the_threshold_is_not_below_it(tmp_path, repo):
+    at = math.degrees(CFG["hybrid"]["theta_sw"])
+    c = _claim(tmp_path, repo, 9, pulse_disturbance=_pulses((5.12,) * 4, peak=(3.0, 4.0, 5.0, at)))
     assert c["reason"] == PULSE_CHOICES
 
 
