@@ -396,6 +396,8 @@ def test_claim5_needs_a_candidate_grid(tmp_path, repo):
         "config: studies.sensitivity.candidates needs at least two values (the reproduction report reads the scan "
         "step from them), got [0.1]"
     )
+    with pytest.raises(ValueError, match=r"needs at least two values .*, got \[\]$"):
+        _claim(tmp_path, repo, 5, cfg={}, table4_sensitivity=_table4((0.08,) * 4))
     # two candidates are a grid (the test configuration's)
     cfg = {"studies": {"sensitivity": {"candidates": [0.09, 0.1]}}}
     c = _claim(tmp_path, repo, 5, cfg=cfg, table4_sensitivity=_table4((0.09,) * 4))
