@@ -10,12 +10,14 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from pandas.testing import assert_frame_equal
 
 from hybridbalance.reproduction import (
     CLAIM_COLUMNS,
     computation_verdict,
     evaluate_claims,
     nmpc_work,
+    side_by_side,
     write_report,
 )
 
@@ -34,58 +36,363 @@ def _claim(df, i):
 
 def test_missing_outputs_are_not_testable_and_named(tmp_path, repo):
     claims = evaluate_claims(_tables(tmp_path), repo / "config/paper", {})
-    assert list(claims.columns) == CLAIM_COLUMNS and len(claims) == 14
-    assert (claims["verdict"] == "not testable").all()
-    assert "table3_five_index.csv" in _claim(claims, 2)["reason"]
+    t = tmp_path / "results" / "tables"
+    missing = [
+        *(f"{t}/{n}.csv" for n in ("fig3_linearisation_error", "table3_five_index", "table2_threshold_indices")),
+        *(f"{t}/{n}.csv" for n in ("eq45_mass_threshold_fit", "table4_sensitivity", "table5_large_angle")),
+        *(f"{t}/{n}.csv" for n in ("table5_large_angle", "table7_recoverability", "pulse_disturbance")),
+        *(f"{t}/{n}.csv" for n in ("step_disturbance", "table8_friction")),
+        "the large-angle runs of NMPC alone and of the hybrid (results/runs/initial_angle)",
+        f"{t}/fig6_prototype_metrics.csv",
+        f"[Errno 2] No such file or directory: '{tmp_path}/results/audit/paper_consistency.csv'",
+    ]
+    assert claims.to_dict("records") == [
+        {
+            "claim_id": i,
+            "source": "-",
+            "statement": f"claim {i}",
+            "paper_value": "-",
+            "our_value": "-",
+            "verdict": "not testable",
+            "reason": f"output missing: {m}",
+        }
+        for i, m in enumerate(missing, start=1)
+    ]
 
 
-@pytest.mark.parametrize("selected, verdict", [(0.100, "reproduced"), (0.080, "not reproduced")])
-def test_claim2_optimum(tmp_path, repo, selected, verdict):
-    th = [0.015, 0.03, 0.05, 0.08, 0.1, 0.15]
-    res = _tables(
-        tmp_path,
-        table3_five_index={
-            "threshold_rad": th,
-            "five_index_cost": [1, 0.9, 0.5, 0.2, 0.1, 0.3],
-            "selected": [t == selected for t in th],
+def test_a_missing_column_is_not_testable_and_named(tmp_path, repo):
+    res = _tables(tmp_path, table8_friction={"static_friction_coefficient": [0.03, 0.1, 0.3]})
+    c = _claim(evaluate_claims(res, repo / "config/paper", {}), 11)
+    assert (c["verdict"], c["reason"]) == ("not testable", "output missing: 'outcome'")
+
+
+def test_a_paper_quantity_the_report_needs_is_named(tmp_path):
+    paper = tmp_path / "paper"
+    _csv(
+        paper / "text_results.csv", {"quantity": ["timing_mean_nmpc"], "value": ["48.04"], "unit": "min", "where": "-"}
+    )
+    with pytest.raises(ValueError) as err:
+        evaluate_claims(_tables(tmp_path), paper, {})
+    assert str(err.value) == (
+        f"{paper}/text_results.csv: no row with quantity 'timing_mean_hybrid', which the reproduction report needs"
+    )
+
+
+def _csv(path: Path, columns: dict) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    pd.DataFrame(columns).to_csv(path, index=False)
+
+
+def _report_inputs(root: Path) -> tuple[Path, Path, list]:
+    """A hand-made paper (a few tables and quantities), results and runs: claims 2, 8, 12, 13 and 14 decided, the
+    other claims' outputs missing; side by side Tables 3, 6 and 7; the reaction-torque Tables 5 and 7; the audit.
+    Cells are shown as printed: 'N/A' and 'True' are text, not a missing value or a number."""
+    paper, res = root / "paper", root / "results"
+    _csv(
+        paper / "text_results.csv",
+        {
+            "quantity": ["timing_mean_nmpc", "timing_mean_hybrid", "prototype_initial_angles"],
+            "value": ["48.04", "35.00", "25 30"],
+            "unit": "-",
+            "where": "-",
         },
     )
-    assert _claim(evaluate_claims(res, repo / "config/paper", {}), 2)["verdict"] == verdict
+    _csv(
+        paper / "table3_five_index.csv", {"threshold_rad": ["0.050", "0.100"], "five_index_cost": ["0.5000", "0.1000"]}
+    )
+    _csv(
+        paper / "table6_smc.csv",
+        {
+            "initial_angle_deg": ["15", "25"],
+            "settling_time_s": ["123.4567", ""],
+            "steady_state_error_deg": ["0.0100", "-12345"],
+            "recovered": ["True", "N/A"],
+        },
+    )
+    _csv(
+        paper / "table7_recoverability.csv",
+        {
+            "controller": ["smc", "smc", "hybrid"],
+            "initial_angle_deg": ["35", "40", "45"],
+            "outcome": ["stable", "failed", "stable"],
+        },
+    )
+    t = res / "tables"
+    _csv(
+        t / "table3_five_index.csv",
+        {"threshold_rad": [0.05, 0.1], "five_index_cost": [0.2, 0.0], "selected": [True, False]},
+    )
+    _csv(
+        t / "table6_smc.csv",
+        {
+            "initial_angle_deg": ["15.0", "35"],  # 15.0 is the paper's 15
+            "settling_time_s": ["0.00123", "not settled"],
+            "steady_state_error_deg": ["0.00012345", "nan"],
+            "recovered": ["False", "n/a"],
+            "outcome": ["completed", "failed"],
+            "extra": ["x", "y"],  # a column the paper does not have is left out
+        },
+    )
+    t7 = {
+        "controller": ["hybrid", "smc", "smc"],
+        "initial_angle_deg": ["45.0", "35", "40"],
+        "outcome": ["stable", "stable", "stable"],
+        "settling_time_s": ["1", "2", "3"],
+    }
+    _csv(t / "table7_recoverability.csv", t7)
+    _csv(t / "table7_recoverability_reaction_torque.csv", {**t7, "outcome": ["stable", "stable", "failed"]})
+    _csv(
+        t / "fig6_prototype_metrics.csv",
+        {
+            "label": ["lab_25deg", "lab_30deg"],
+            "source": "lab log",
+            "initial_tilt_deg": [25, 30],
+            "failed": False,
+            "settling_time_s": [1.5, 2.25],
+            "steady_state_error_deg": [0.123, 2],
+        },
+    )
+    t5 = {
+        "initial_angle_deg": [35, 35],
+        "controller": ["hybrid", "lqr"],
+        "settling_time_s": [0.5, "not settled"],
+        "steady_state_error_deg": [0.01, "N/A"],
+        "outcome": ["completed", "failed"],
+    }
+    _csv(t / "table5_large_angle.csv", t5)
+    _csv(
+        t / "table5_large_angle_reaction_torque.csv",
+        {**t5, "settling_time_s": [0.6, "N/A"], "outcome": ["completed", "completed"], "drift": [1, 2]},
+    )
+    _csv(
+        res / "audit" / "paper_consistency.csv",
+        {
+            "check": ["sum", "ratio", "remark"],
+            "paper_value": ["1.0", "2", "N/A"],
+            "recomputed_value": ["10000", "2.5000", "True"],
+            "verdict": ["consistent", "inconsistent", "note"],
+            "detail": ["a", "b", "c"],
+        },
+    )
+    (root / "runs").mkdir()
+    runs = [
+        _save_run(root / "runs", "hybrid", 45.0, ["nmpc", "lqr", "lqr"], 7),
+        _save_run(root / "runs", "nmpc", 45.0, ["nmpc"] * 3, 12),
+    ]
+    return paper, res, runs
 
 
-@pytest.mark.parametrize(
-    "values, verdict",
-    [([3.7, 5.8, 8.0], "reproduced"), ([1.2, 2.6, 4.0], "partly"), ([4.0, 3.0, 2.0], "not reproduced")],
-)
-def test_claim10_step_deviations(tmp_path, repo, values, verdict):
-    res = _tables(tmp_path, step_disturbance={"step_force_N": [10, 20, 30], "max_post_step_deviation_deg": values})
-    assert _claim(evaluate_claims(res, repo / "config/paper", {}), 10)["verdict"] == verdict
+REPORT = """\
+# Reproduction report
+
+Generated by `hybridbalance.reproduction` from the pipeline's outputs; do not edit by hand.
+
+Verdicts: reproduced: 2, partly: 2, not reproduced: 1, not testable: 9
+
+Settings the paper leaves open, and our choices: u_max = 80.0 N m and sample time 0.02 s are our choices (paper silent); the rest are in `config/config.yaml` with their reasons.
+
+## Claims
+
+### 1. claim 1 (-)
+
+- paper: -
+- ours: -
+- **verdict: not testable**
+- reason: output missing: {res}/tables/fig3_linearisation_error.csv
+
+### 2. The five-index cost J5 is smallest at theta_sw = 0.100 rad. (Table 3 / Sect. 3.4.2)
+
+- paper: 0.100 rad (J5 = 0.1000)
+- ours: 0.050 rad (J5: 0.050: 0.2000; 0.100: 0.0000)
+- **verdict: not reproduced**
+- reason: J5 is min-max normalised over the candidate set, so the optimum depends on how every candidate's transient and steady state come out under our settings: u_max = 80.0 N m and sample time 0.02 s are our choices (paper silent); threshold-sweep initial angle 20 deg (paper: 'identical initial conditions', not stated).
+
+### 3. claim 3 (-)
+
+- paper: -
+- ours: -
+- **verdict: not testable**
+- reason: output missing: {res}/tables/table2_threshold_indices.csv
+
+### 4. claim 4 (-)
+
+- paper: -
+- ours: -
+- **verdict: not testable**
+- reason: output missing: {res}/tables/eq45_mass_threshold_fit.csv
+
+### 5. claim 5 (-)
+
+- paper: -
+- ours: -
+- **verdict: not testable**
+- reason: output missing: {res}/tables/table4_sensitivity.csv
+
+### 6. claim 6 (-)
+
+- paper: -
+- ours: -
+- **verdict: not testable**
+- reason: output missing: [Errno 2] No such file or directory: '{paper}/table5_large_angle.csv'
+
+### 7. claim 7 (-)
+
+- paper: -
+- ours: -
+- **verdict: not testable**
+- reason: output missing: [Errno 2] No such file or directory: '{paper}/table5_large_angle.csv'
+
+### 8. SMC fails at 40 deg and holds at 35 deg; the hybrid holds at all angles. (Table 7 / Sect. 4.3.3)
+
+- paper: SMC stable 35, failed 40; hybrid stable at all angles
+- ours: hybrid 45: stable; smc 35: stable; smc 40: stable
+- **verdict: partly**
+- reason: Outcomes differ at smc 40 deg (stable, paper failed). Recoverability is decided by the unstated torque bound (our u_max = 80.0 N m); the paper does not give its SMC design (ours: regular-form sliding surface, hybridbalance.studies.smc_tuning).
+
+### 9. claim 9 (-)
+
+- paper: -
+- ours: -
+- **verdict: not testable**
+- reason: output missing: {res}/tables/pulse_disturbance.csv
+
+### 10. claim 10 (-)
+
+- paper: -
+- ours: -
+- **verdict: not testable**
+- reason: output missing: {res}/tables/step_disturbance.csv
+
+### 11. claim 11 (-)
+
+- paper: -
+- ours: -
+- **verdict: not testable**
+- reason: output missing: {res}/tables/table8_friction.csv
+
+### 12. The hybrid needs less computation than NMPC alone. (Table B1 / Sect. 4.3.4)
+
+- paper: 35.00 / 48.04 min = 0.73 (wall clock)
+- ours: 45 deg: NMPC alone 3 solves, 12 iterations; hybrid 1 solves, 7 iterations (iteration ratio 0.58)
+- **verdict: reproduced**
+- reason: the hybrid needs fewer NMPC solves and fewer solver iterations at every angle. Decided on the solver's work in the Table 5 runs (same scenarios for both controllers), counted, not timed, so the verdict is the same in every run; the LQR samples (one matrix-vector product each) are not counted. Our controller computation time on this machine, the paper's measure, is in Table B1 (results/tables/tableB1_timing.csv, paper_figures/tableB1_timing.md) and not quoted here because wall-clock times differ between identical runs. The paper's absolute minutes (Simulink) are not comparable.
+
+### 13. The prototype recovers from 25 and 30 deg. (Fig. 6 / Sect. 4.3.7)
+
+- paper: recovers (figure only)
+- ours: lab_25deg: settling 1.5, e_ss 0.12 deg; lab_30deg: settling 2.25, e_ss 2.00 deg
+- **verdict: reproduced**
+- reason: Lab logs supplied through the manifest.
+
+### 14. The paper's derived numbers are consistent with its tables; misprints found in its equations. (Paper audit / Eqs.)
+
+- paper: internally consistent (implicitly)
+- ours: 1/2 derivations consistent; 1 notes; errata: E1 Eq. 28 (B_d); E2 Eq. 46 (Hermite-Simpson midpoint)
+- **verdict: partly**
+- reason: Recomputed from the paper's own tables (results/audit/paper_consistency.csv). The equation misprints do not affect the printed results' internal consistency; they are corrected in our implementation.
+
+## The paper's tables and ours, side by side
+
+### Table 2
+
+not available: [Errno 2] No such file or directory: '{res}/tables/table2_threshold_indices.csv'
+
+### Table 3 (`results/tables/table3_five_index.csv`)
+
+| threshold_rad | five_index_cost (paper) | five_index_cost (ours) |
+| --- | --- | --- |
+| 0.05 | 0.5 | 0.2 |
+| 0.1 | 0.1 | 0 |
+
+### Table 4
+
+not available: [Errno 2] No such file or directory: '{res}/tables/table4_sensitivity.csv'
+
+### Table 5
+
+not available: [Errno 2] No such file or directory: '{paper}/table5_large_angle.csv'
+
+### Table 6 (`results/tables/table6_smc.csv`)
+
+| initial_angle_deg | settling_time_s (paper) | steady_state_error_deg (paper) | recovered (paper) | settling_time_s (ours) | steady_state_error_deg (ours) | recovered (ours) | outcome |
+| --- | --- | --- | --- | --- | --- | --- | --- |
+| 15 | 123.4567 | 0.01 | True | 0.0012 | 0.0001234 | False | completed |
+| 25 | - | -1.234e+04 | N/A | - | - | - | - |
+| 35 | - | - | - | not settled | - | n/a | failed |
+
+### Table 7 (`results/tables/table7_recoverability.csv`)
+
+| controller | initial_angle_deg | outcome (paper) | outcome (ours) |
+| --- | --- | --- | --- |
+| hybrid | 45 | stable | stable |
+| smc | 35 | stable | stable |
+| smc | 40 | failed | stable |
+
+### Table 8
+
+not available: [Errno 2] No such file or directory: '{res}/tables/table8_friction.csv'
+
+Table B1 (computation time) is not repeated here: wall-clock times differ between identical runs, so they live in `results/tables/tableB1_timing.csv` (`paper_figures/tableB1_timing.md`) alone.
+
+## Effect of the modelling assumption found by the contact plant: motor reaction torque
+
+The paper's Eq. 31 applies the wheel torque to the wheels only. Our pymunk contact plant, with equal and opposite torques on wheel and body as in a hub motor, agrees with the reduced model only when the reaction torque -2u acts on the body as well (README, 'Modelling note: the motor reaction torque'). Below, the same cases with `model.body_reaction_torque: true` for plant and controllers (rules `reaction_torque_run`, `reaction_torque_tables`) beside the paper-form results.
+
+### table5_large_angle (`results/tables/table5_large_angle_reaction_torque.csv`)
+
+| initial_angle_deg | controller | settling_time_s (paper model) | steady_state_error_deg (paper model) | outcome (paper model) | settling_time_s (reaction torque) | steady_state_error_deg (reaction torque) | outcome (reaction torque) |
+| --- | --- | --- | --- | --- | --- | --- | --- |
+| 35 | hybrid | 0.5 | 0.01 | completed | 0.6 | 0.01 | completed |
+| 35 | lqr | not settled | N/A | failed | N/A | N/A | completed |
+
+### table7_recoverability (`results/tables/table7_recoverability_reaction_torque.csv`)
+
+| controller | initial_angle_deg | settling_time_s (paper model) | outcome (paper model) | settling_time_s (reaction torque) | outcome (reaction torque) |
+| --- | --- | --- | --- | --- | --- |
+| hybrid | 45 | 1 | stable | 1 | stable |
+| smc | 35 | 2 | stable | 2 | stable |
+| smc | 40 | 3 | stable | 3 | failed |
+
+## Errata: misprints in the paper's equations
+
+{errata}
+
+## Paper audit (recomputed from its own tables)
+
+| check | paper_value | recomputed_value | verdict |
+| --- | --- | --- | --- |
+| sum | 1 | 1e+04 | consistent |
+| ratio | 2 | 2.5 | inconsistent |
+| remark | N/A | True | note |
+
+"""  # noqa: E501
 
 
-def test_claim6_ranks_settled_runs_only(tmp_path, repo):
-    rows = []
-    for a in (35, 40, 45):
-        rows += [
-            {"initial_angle_deg": a, "controller": "hybrid", "settling_time_s": 0.7, "steady_state_sd_deg": 0.1},
-            {"initial_angle_deg": a, "controller": "lqr", "settling_time_s": 1.0, "steady_state_sd_deg": 0.05},
-            {
-                "initial_angle_deg": a,
-                "controller": "nmpc",
-                "settling_time_s": "not settled",
-                "steady_state_sd_deg": 1.0,
-            },
+def test_report_of_a_hand_made_input(tmp_path):
+    from hybridbalance.errata import errata_table
+
+    paper, res, runs = _report_inputs(tmp_path)
+    cfg = {"simulation": {"u_max": 80.0, "sample_time": 0.02}, "studies": {"threshold": {"initial_angle_deg": 20}}}
+    out = tmp_path / "out"
+    claims = write_report(
+        res, paper, cfg, out / "report" / "claims.csv", out / "figures" / "md" / "reproduction.md", runs
+    )
+    # a second run over the first one's files gives the same files (nothing in them is timed)
+    first = (out / "figures" / "md" / "reproduction.md").read_text()
+    claims = write_report(
+        res, paper, cfg, out / "report" / "claims.csv", out / "figures" / "md" / "reproduction.md", runs
+    )
+    errata = "\n".join(
+        [
+            "| id | where | printed | correct | consequence | evidence |",
+            "| --- | --- | --- | --- | --- | --- |",
+            *("| " + " | ".join(row) + " |" for row in errata_table().itertuples(index=False)),
         ]
-    res = _tables(tmp_path, table5_large_angle=rows)
-    claims = evaluate_claims(res, repo / "config/paper", {})
-    assert _claim(claims, 6)["verdict"] == "reproduced"
-    assert _claim(claims, 7)["verdict"] == "reproduced"  # unsettled counts as slowest, largest SD
-
-
-def test_report_files(tmp_path, repo):
-    res = _tables(tmp_path)
-    claims = write_report(res, repo / "config/paper", {}, tmp_path / "claims.csv", tmp_path / "reproduction.md")
-    text = (tmp_path / "reproduction.md").read_text()
-    assert "## Claims" in text and "E2" in text and len(claims) == 14
+    )
+    text = (out / "figures" / "md" / "reproduction.md").read_text()
+    assert text == first == REPORT.format(res=res, paper=paper, errata=errata)
+    assert_frame_equal(pd.read_csv(out / "report" / "claims.csv", keep_default_na=False), claims)
+    assert list(claims.columns) == CLAIM_COLUMNS and claims["claim_id"].tolist() == list(range(1, 15))
 
 
 # ------------------------------------------------------------------- paper numbers come from config/paper
@@ -180,18 +487,29 @@ def _work(*rows):
     return pd.DataFrame([dict(zip(cols, r)) for r in rows], columns=cols)
 
 
+FEWER_BOTH = "the hybrid needs fewer NMPC solves and fewer solver iterations at every angle"
+FEWER_ONE = (
+    "the hybrid needs fewer NMPC solves or fewer solver iterations, not both at every angle: each return to NMPC "
+    "after an LQR stretch starts cold from a stale plan"
+)
+NOT_FEWER = "the hybrid needs as many NMPC solves and solver iterations as NMPC alone, or more"
+
+
 @pytest.mark.parametrize(
-    "rows, verdict",
+    "rows, verdict, ours, why",
     [
         # fewer solves and fewer iterations at both angles
         (
             [
                 (35, "nmpc", "completed", 100, 300),
                 (35, "hybrid", "completed", 20, 120),
-                (45, "nmpc", "completed", 100, 320),
                 (45, "hybrid", "completed", 30, 150),
+                (45, "nmpc", "completed", 100, 320),
             ],
             "reproduced",
+            "35 deg: NMPC alone 100 solves, 300 iterations; hybrid 20 solves, 120 iterations (iteration ratio 0.40); "
+            "45 deg: NMPC alone 100 solves, 320 iterations; hybrid 30 solves, 150 iterations (iteration ratio 0.47)",
+            FEWER_BOTH,
         ),
         # fewer solves, but the cold restarts cost more iterations at 45 deg
         (
@@ -202,21 +520,61 @@ def _work(*rows):
                 (45, "hybrid", "completed", 60, 240),
             ],
             "partly",
+            "35 deg: NMPC alone 100 solves, 300 iterations; hybrid 20 solves, 120 iterations (iteration ratio 0.40); "
+            "45 deg: NMPC alone 100 solves, 200 iterations; hybrid 60 solves, 240 iterations (iteration ratio 1.20)",
+            FEWER_ONE,
+        ),
+        # as many solves, fewer iterations at one angle only
+        (
+            [(40, "nmpc", "completed", 100, 300), (40, "hybrid", "completed", 100, 299)],
+            "partly",
+            "40 deg: NMPC alone 100 solves, 300 iterations; hybrid 100 solves, 299 iterations (iteration ratio 1.00)",
+            FEWER_ONE,
+        ),
+        (
+            [(40, "nmpc", "completed", 100, 300), (40, "hybrid", "completed", 99, 300)],
+            "partly",
+            "40 deg: NMPC alone 100 solves, 300 iterations; hybrid 99 solves, 300 iterations (iteration ratio 1.00)",
+            FEWER_ONE,
         ),
         # the hybrid never hands over: as much work as NMPC alone
-        ([(45, "nmpc", "completed", 100, 300), (45, "hybrid", "completed", 100, 300)], "not reproduced"),
+        (
+            [(45, "nmpc", "completed", 100, 300), (45, "hybrid", "completed", 100, 300)],
+            "not reproduced",
+            "45 deg: NMPC alone 100 solves, 300 iterations; hybrid 100 solves, 300 iterations (iteration ratio 1.00)",
+            NOT_FEWER,
+        ),
+        # a solver that reports no iterations: the solves alone are quoted
+        (
+            [(45, "nmpc", "completed", 100, 0), (45, "hybrid", "completed", 20, 0)],
+            "partly",
+            "45 deg: NMPC alone 100 solves, hybrid 20",
+            FEWER_ONE,
+        ),
         # NMPC alone overturned: no like-for-like pair (its short run is not less work by merit)
-        ([(45, "nmpc", "failed", 10, 40), (45, "hybrid", "completed", 30, 150)], "not testable"),
-        ([(45, "hybrid", "completed", 30, 150)], "not testable"),
+        (
+            [(45, "nmpc", "failed", 10, 40), (45, "hybrid", "completed", 30, 150)],
+            "not testable",
+            "not compared: 45 deg (hybrid completed, nmpc failed)",
+            "no initial angle where both NMPC alone and the hybrid completed the run",
+        ),
+        (
+            [(45, "nmpc", "completed", 10, 40), (45, "hybrid", "overturned", 30, 150)],
+            "not testable",
+            "not compared: 45 deg (hybrid overturned, nmpc completed)",
+            "no initial angle where both NMPC alone and the hybrid completed the run",
+        ),
+        (
+            [(45, "hybrid", "completed", 30, 150), (35.5, "nmpc", "completed", 30, 150)],
+            "not testable",
+            "not compared: 35.5 deg (nmpc completed), 45 deg (hybrid completed)",
+            "no initial angle where both NMPC alone and the hybrid completed the run",
+        ),
+        ([], "not testable", "", "no initial angle where both NMPC alone and the hybrid completed the run"),
     ],
 )
-def test_claim12_rule(rows, verdict):
-    got, ours, why = computation_verdict(_work(*rows))
-    assert got == verdict, (ours, why)
-    if verdict != "not testable":
-        assert "solves" in ours and "iterations" in ours
-    else:
-        assert "not compared: 45 deg" in ours
+def test_claim12_rule(rows, verdict, ours, why):
+    assert computation_verdict(_work(*rows)) == (verdict, ours, why)
 
 
 def test_claim12_a_failed_pair_is_left_out_of_the_comparison():
@@ -228,7 +586,11 @@ def test_claim12_a_failed_pair_is_left_out_of_the_comparison():
             (45, "hybrid", "completed", 30, 150),
         )
     )
-    assert got == "reproduced" and "not compared: 45 deg (hybrid completed, nmpc failed)" in ours
+    assert got == "reproduced"
+    assert ours == (
+        "35 deg: NMPC alone 100 solves, 300 iterations; hybrid 20 solves, 120 iterations (iteration ratio 0.40); "
+        "not compared: 45 deg (hybrid completed, nmpc failed)"
+    )
 
 
 def _save_run(d: Path, controller: str, angle: float, modes: list[str], iterations: int, outcome="completed"):
@@ -249,6 +611,16 @@ def _save_run(d: Path, controller: str, angle: float, modes: list[str], iteratio
     return csv, meta
 
 
+def test_claim12_no_runs_is_an_empty_table():
+    assert nmpc_work([]).columns.tolist() == [
+        "initial_angle_deg",
+        "controller",
+        "outcome",
+        "nmpc_solves",
+        "solver_iterations",
+    ]
+
+
 def test_claim12_counts_saved_runs(tmp_path, repo):
     # the last row repeats the last input, so it is no solve; the LQR run is not counted
     runs = [
@@ -256,7 +628,7 @@ def test_claim12_counts_saved_runs(tmp_path, repo):
         _save_run(tmp_path, "hybrid", 45.0, ["nmpc", "nmpc", "lqr", "lqr", "lqr"], 25),
         _save_run(tmp_path, "lqr", 45.0, ["lqr"] * 5, 0),
     ]
-    work = nmpc_work(runs)
+    work = nmpc_work(runs[::-1])[::-1].reset_index(drop=True)  # other controllers' runs are skipped, not the end
     assert work.to_dict("records") == [
         {
             "initial_angle_deg": 45.0,
@@ -274,7 +646,63 @@ def test_claim12_counts_saved_runs(tmp_path, repo):
         },
     ]
     claims = evaluate_claims(_tables(tmp_path), repo / "config/paper", {}, runs)
-    c12 = _claim(claims, 12)
-    assert c12["verdict"] == "reproduced"
-    assert "NMPC alone 5 solves, 40 iterations; hybrid 2 solves, 25 iterations" in c12["our_value"]
-    assert c12["paper_value"].startswith("35.00 / 48.04 min")  # read from config/paper/text_results.csv
+    assert dict(_claim(claims, 12)) == {
+        "claim_id": 12,
+        "source": "Table B1 / Sect. 4.3.4",
+        "statement": "The hybrid needs less computation than NMPC alone.",
+        "paper_value": "35.00 / 48.04 min = 0.73 (wall clock)",  # read from config/paper/text_results.csv
+        "our_value": "45 deg: NMPC alone 5 solves, 40 iterations; hybrid 2 solves, 25 iterations "
+        "(iteration ratio 0.62)",
+        "verdict": "reproduced",
+        "reason": "the hybrid needs fewer NMPC solves and fewer solver iterations at every angle. Decided on the "
+        "solver's work in the Table 5 runs (same scenarios for both controllers), counted, not timed, so the verdict "
+        "is the same in every run; the LQR samples (one matrix-vector product each) are not counted. Our controller "
+        "computation time on this machine, the paper's measure, is in Table B1 (results/tables/tableB1_timing.csv, "
+        "paper_figures/tableB1_timing.md) and not quoted here because wall-clock times differ between identical "
+        "runs. The paper's absolute minutes (Simulink) are not comparable.",
+    }
+
+
+def test_side_by_side_keeps_the_cells_as_printed(tmp_path):
+    paper = tmp_path / "paper"
+    _csv(
+        paper / "table8_friction.csv",
+        {"static_friction_coefficient": ["0.10", "0.03"], "overturned": ["False", "False"], "sd": ["0.0850", "N/A"]},
+    )
+    res = _tables(
+        tmp_path,
+        table8_friction={
+            "static_friction_coefficient": [0.03, 0.1, 0.3],
+            "overturned": [False, True, False],
+            "sd": [0.014, 1, "nan"],
+            "outcome": ["completed", "failed", "completed"],
+        },
+    )
+    merged = side_by_side("table8_friction", res, paper, ["static_friction_coefficient"])
+    assert merged.fillna("(no row)").to_dict("list") == {
+        "static_friction_coefficient": ["0.03", "0.1", "0.3"],
+        "overturned (paper)": ["False", "False", "(no row)"],
+        "sd (paper)": ["N/A", "0.0850", "(no row)"],
+        "overturned (ours)": ["False", "True", "False"],
+        "sd (ours)": ["0.014", "1", "nan"],
+        "outcome": ["completed", "failed", "completed"],
+    }
+
+
+def test_report_without_an_audit_ends_with_the_errata(tmp_path, repo):
+    from hybridbalance.errata import errata_table
+
+    res = _tables(tmp_path)
+    write_report(res, repo / "config/paper", {}, tmp_path / "claims.csv", tmp_path / "reproduction.md")
+    text = (tmp_path / "reproduction.md").read_text()
+    missing = "not available: [Errno 2] No such file or directory: '{}'\n\n"
+    assert f"### Table 2\n\n{missing.format(res / 'tables' / 'table2_threshold_indices.csv')}### Table 3\n" in text
+    assert (
+        "beside the paper-form results.\n\n"
+        + missing.format(res / "tables" / "table5_large_angle.csv")
+        + "## Errata: misprints in the paper's equations\n"
+    ) in text
+    last_erratum = "| " + " | ".join(errata_table().iloc[-1]) + " |"
+    assert "## Paper audit" not in text and text.endswith(f"\n{last_erratum}\n\n")
+    assert "Verdicts: reproduced: 0, partly: 0, not reproduced: 0, not testable: 14\n" in text
+    assert "u_max = None N m and sample time None s are our choices" in text

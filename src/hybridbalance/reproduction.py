@@ -128,6 +128,14 @@ def _settled(v) -> bool:
     return _num(v) is not None
 
 
+def _require(table: str, have, want) -> None:
+    """A claim is decided on every row the paper reports: a row missing from ``table`` makes it 'not
+    testable' (evaluate_claims), never agreement by omission. ``have``/``want``: row labels."""
+    missing = [w for w in want if w not in set(have)]
+    if missing:
+        raise LookupError(f"{table}: no row for {', '.join(missing)}")
+
+
 def _setting_note(inp: _Inputs) -> str:
     return (
         f"u_max = {inp.setting('simulation.u_max')} N m and sample time {inp.setting('simulation.sample_time')} s "
@@ -173,7 +181,9 @@ def _c2(inp: _Inputs) -> Claim:
     p3 = inp.paper_table("table3_five_index")
     best = p3.iloc[int(np.argmin(p3["five_index_cost"].astype(float)))]
     sel = t3[t3["selected"].astype(str).str.lower() == "true"]
-    ours = float(sel["threshold_rad"].iloc[0]) if len(sel) else float("nan")
+    if sel.empty:
+        raise LookupError("table3_five_index: no row with selected = True")
+    ours = float(sel["threshold_rad"].iloc[0])
     costs = "; ".join(f"{float(a):.3f}: {_fmt(b)}" for a, b in zip(t3["threshold_rad"], t3["five_index_cost"]))
     ok = abs(ours - float(best["threshold_rad"])) < SAME_THRESHOLD_RAD
     reason = (
@@ -197,17 +207,14 @@ def _c3(inp: _Inputs) -> Claim:
     p2 = inp.paper_table("table2_threshold_indices")
     unsettled = p2[p2["settling_time_s"] == ""]  # the paper prints '-' for a run that does not settle
     rows = {_key(r["threshold_rad"]): r for _, r in t2.iterrows()}
+    _require("table2_threshold_indices", rows, [_key(th) for th in unsettled["threshold_rad"]])
     parts, settled_any, near = [], False, []
     for th, paper_e in zip(unsettled["threshold_rad"], unsettled["steady_state_error_deg"]):
-        r = rows.get(_key(th))
-        if r is None:
-            continue
+        r = rows[_key(th)]
         settled_any |= _settled(r["settling_time_s"])
         e = _num(r["steady_state_error_deg"])
         near.append(e is not None and abs(e - float(paper_e)) <= NUMERIC_REL_TOL * float(paper_e))
         parts.append(f"{th}: settling {r['settling_time_s']}, e_ss {_fmt(r['steady_state_error_deg'])} deg")
-    if not parts:
-        raise FileNotFoundError(f"thresholds {'/'.join(unsettled['threshold_rad'])} not in table2")
     if not settled_any and all(near):
         verdict = "reproduced"
     elif not settled_any:
@@ -241,20 +248,29 @@ def _c4(inp: _Inputs) -> Claim:
     r = fit.iloc[0]
     a, b, r2 = _num(r["intercept_rad"]), _num(r["slope_rad"]), _num(r["r_squared"])
     ours = f"theta_opt = {_fmt(a, 3)} + ({_fmt(b, 3)}) rho_m, R^2 = {_fmt(r['r_squared'], 3)}"
-    if b is None:
-        verdict, why = "not reproduced", "our optimum does not vary with the mass factor (fit undefined)"
-    elif (
-        b < 0
-        and a is not None
-        and abs(a - float(pa)) <= EQ45_COEF_TOL_RAD
-        and abs(b - float(pb)) <= EQ45_COEF_TOL_RAD
-        and (r2 or 0) >= FIT_MIN_R2
-    ):
-        verdict, why = "reproduced", f"slope and intercept within {EQ45_COEF_TOL_RAD} rad of Eq. 45"
-    elif b < 0:
-        verdict, why = "partly", "the optimum falls with the mass, but the coefficients differ from Eq. 45"
-    else:
+    close = a is not None and b is not None and max(abs(a - float(pa)), abs(b - float(pb))) <= EQ45_COEF_TOL_RAD
+    if a is None or b is None:
+        verdict, why = (
+            "not reproduced",
+            (
+                f"no fit (intercept {r['intercept_rad']}, slope {r['slope_rad']}): fewer than two mass factors of "
+                "Table 4 completed"
+            ),
+        )
+    elif b >= 0:
         verdict, why = "not reproduced", "our optimum does not fall with the mass"
+    elif not close:
+        verdict, why = "partly", "the optimum falls with the mass, but the coefficients differ from Eq. 45"
+    elif r2 is None or r2 < FIT_MIN_R2:
+        verdict, why = (
+            "partly",
+            (
+                f"slope and intercept within {EQ45_COEF_TOL_RAD} rad of Eq. 45, but R^2 = {_fmt(r['r_squared'], 3)} "
+                f"is below {FIT_MIN_R2}: the points do not lie on a line"
+            ),
+        )
+    else:
+        verdict, why = "reproduced", f"slope and intercept within {EQ45_COEF_TOL_RAD} rad of Eq. 45"
     know = inp.setting("studies.sensitivity.controller_knows_parameters")
     cands = [float(c) for c in inp.setting("studies.sensitivity.candidates", [])]
     scan = (
@@ -291,10 +307,12 @@ def _c5(inp: _Inputs) -> Claim:
     near_limit = float(lower) + NEAR_BOUND_STEPS * float(np.min(np.diff(cands)))
     L = t4[(t4["parameter"] == "L") & (t4["factor"].astype(float) != 1)]
     pL = p4[(p4["parameter"] == "L") & (p4["factor"].astype(float) != 1)]
-    vals = [float(v) for v in L["optimal_threshold_rad"] if _num(v) is not None]
+    _require(
+        "table4_sensitivity", [f"L x{float(f):g}" for f in L["factor"]], [f"L x{float(f):g}" for f in pL["factor"]]
+    )
     ours = "; ".join(f"x{float(f):.1f}: {o}" for f, o in zip(L["factor"], L["optimal_threshold_rad"]))
-    near = [v <= near_limit + SAME_THRESHOLD_RAD for v in vals]
-    verdict = "reproduced" if vals and all(near) else ("partly" if any(near) else "not reproduced")
+    near = [_num(v) is not None and _num(v) <= near_limit + SAME_THRESHOLD_RAD for v in L["optimal_threshold_rad"]]
+    verdict = "reproduced" if all(near) else ("partly" if any(near) else "not reproduced")
     return Claim(
         "Table 4 / Sect. 3.4.3",
         f"Under L variations the optimum lies at or near the lower bound {lower} rad.",
@@ -308,7 +326,15 @@ def _c5(inp: _Inputs) -> Claim:
 
 
 def _large_angle(inp: _Inputs) -> pd.DataFrame:
-    return inp.table("table5_large_angle")
+    """Our Table 5, with a run for every initial angle and controller of the paper's."""
+    t5 = inp.table("table5_large_angle")
+    p5 = inp.paper_table("table5_large_angle")
+
+    def runs(t):
+        return [f"{c} {_key(a)} deg" for a, c in zip(t["initial_angle_deg"], t["controller"])]
+
+    _require("table5_large_angle", runs(t5), runs(p5))
+    return t5
 
 
 def _c6(inp: _Inputs) -> Claim:
@@ -339,9 +365,7 @@ def _c6(inp: _Inputs) -> Claim:
         if not all(wins)
         else "Same ranking."
     )
-    paper = " vs ".join(
-        f"{c} " + "/".join(g["settling_time_s"]) + " s" for c, g in p5.groupby("controller", sort=False)
-    )
+    paper = " vs ".join(f"{c} " + "/".join(g["settling_time_s"]) + " s" for c, g in p5.groupby("controller"))
     return Claim(
         "Table 5 / Sect. 4.3.3",
         f"The hybrid settles fastest at {_and(angles)} deg.",
@@ -356,7 +380,7 @@ def _slowest_and_most_oscillating(t5: pd.DataFrame) -> list[tuple[str, str, str]
     """Per initial angle of a Table 5: (angle, controller settling slowest, controller with the largest
     steady-state SD); a run that does not settle counts as slowest."""
     out = []
-    for ang, g in t5.groupby("initial_angle_deg", sort=False):
+    for ang, g in t5.groupby("initial_angle_deg"):
         ts = {c: (_num(v) if _num(v) is not None else math.inf) for c, v in zip(g["controller"], g["settling_time_s"])}
         sd = {
             c: (_num(v) if _num(v) is not None else math.inf) for c, v in zip(g["controller"], g["steady_state_sd_deg"])
@@ -404,11 +428,11 @@ def _c8(inp: _Inputs) -> Claim:
     got = {(r["controller"], float(r["initial_angle_deg"])): r["outcome"] for _, r in t7.iterrows()}
     paper = inp.paper_table("table7_recoverability")
     want = {(r["controller"], float(r["initial_angle_deg"])): r["outcome"] for _, r in paper.iterrows()}
-    match = {k: got.get(k) == v for k, v in want.items() if k in got}
+    _require("table7_recoverability", [f"{c} {a:g} deg" for c, a in got], [f"{c} {a:g} deg" for c, a in want])
     ours = "; ".join(f"{c} {a:g}: {o}" for (c, a), o in sorted(got.items()))
-    hybrid_ok = all(got.get(k) == v for k, v in want.items() if k[0] == "hybrid" and k in got)
-    smc_ok = all(got.get(k) == v for k, v in want.items() if k[0] == "smc" and k in got)
-    verdict = "reproduced" if match and all(match.values()) else ("partly" if hybrid_ok or smc_ok else "not reproduced")
+    differ = [k for k, v in want.items() if got[k] != v]
+    hybrid_ok, smc_ok = (all(c != name for c, _ in differ) for name in ("hybrid", "smc"))
+    verdict = "reproduced" if hybrid_ok and smc_ok else ("partly" if hybrid_ok or smc_ok else "not reproduced")
     angles = {
         (c, o): sorted(a for (cc, a), oo in want.items() if cc == c and oo == o)
         for c in ("smc", "hybrid")
@@ -422,12 +446,16 @@ def _c8(inp: _Inputs) -> Claim:
     pattern_text = f"SMC {max(smc_holds):g}-{min(smc_fails):g} deg, hybrid >= {max(hybrid_holds):g} deg"
     reason = (
         "Same outcomes."
-        if smc_ok
-        else (
-            "Recoverability is decided by the unstated torque bound (our u_max = "
-            f"{inp.setting('simulation.u_max')} N m): the tuned SMC (regular-form sliding surface, "
-            "hybridbalance.studies.smc_tuning) recovers from the paper's failure angles too. "
-            "The paper does not give its SMC design."
+        if not differ
+        else "Outcomes differ at "
+        + "; ".join(f"{c} {a:g} deg ({got[(c, a)]}, paper {want[(c, a)]})" for c, a in differ)
+        + ". Recoverability is decided by the unstated torque bound (our u_max = "
+        + f"{inp.setting('simulation.u_max')} N m)"
+        + (
+            "; the paper does not give its SMC design (ours: regular-form sliding surface, "
+            "hybridbalance.studies.smc_tuning)."
+            if not smc_ok
+            else "."
         )
     )
     try:  # the recoverable-angle-vs-torque study says whether any bound gives the paper's pattern
@@ -445,7 +473,7 @@ def _c8(inp: _Inputs) -> Claim:
             for u in bounds
         )
         reason += f" Largest recoverable angle by bisection ({summary}): " + (
-            f"the paper's pattern ({pattern_text}) holds at {pattern} N m."
+            f"the paper's pattern ({pattern_text}) holds at {_slash(pattern)} N m."
             if pattern
             else f"no swept torque bound gives the paper's pattern ({pattern_text}); both "
             "controllers' limits grow together with u_max."
@@ -468,7 +496,8 @@ def _c9(inp: _Inputs) -> Claim:
     quick, slower = (inp.paper_text(q) for q in ("pulse_quick_recovery_magnitudes", "pulse_slower_recovery_magnitudes"))
     magnitudes = inp.paper_text("pulse_disturbance_magnitudes")
     rows = sorted(((float(r["pulse_force_N"]), r) for _, r in t.iterrows()), key=lambda x: x[0])
-    bounded = all(r["outcome"] not in ("failed",) for _, r in rows)
+    _require("pulse_disturbance", [f"{f:g} N" for f, _ in rows], [f"{float(m):g} N" for m in magnitudes])
+    bounded = all(r["outcome"] != "failed" for _, r in rows)
     rec = {f: _num(r["recovery_time_s"]) for f, r in rows}
     recovered = all(v is not None for v in rec.values())
     low = [rec[f] for f in rec if _key(f) in {_key(q) for q in quick} and rec[f] is not None]
@@ -485,7 +514,7 @@ def _c9(inp: _Inputs) -> Claim:
     )
     peaks = [_num(r["peak_deviation_deg"]) for _, r in rows]
     theta_sw = _num(inp.setting("hybrid.theta_sw"))
-    if theta_sw is not None and peaks and all(p is not None and p < math.degrees(theta_sw) for p in peaks):
+    if theta_sw is not None and all(p is not None and p < math.degrees(theta_sw) for p in peaks):
         reason += (
             f" Every pulse's peak ({max(peaks):.2f} deg at most) stays below theta_sw = {math.degrees(theta_sw):.2f}"
             " deg, so the LQR alone handles it and the closed loop is linear: the response scales with the "
@@ -509,12 +538,14 @@ def _c10(inp: _Inputs) -> Claim:
         inp.paper_text("step_disturbance_max_post_step_deviation"),
     )
     paper = {float(f): float(d) for f, d in zip(forces, deviations)}
-    got = {float(r["step_force_N"]): _num(r["max_post_step_deviation_deg"]) for _, r in t.iterrows()}
+    cells = {float(r["step_force_N"]): r["max_post_step_deviation_deg"] for _, r in t.iterrows()}
+    got = {f: _num(v) for f, v in cells.items()}
+    _require("step_disturbance", [f"{f:g} N" for f in got], [f"{f:g} N" for f in paper])
     rel = {f: abs(got[f] - p) / p for f, p in paper.items() if got.get(f) is not None}
     vals = [got[f] for f in sorted(got) if got[f] is not None]
     increasing = bool(np.all(np.diff(vals) > 0)) if len(vals) > 1 else False
-    ours = "; ".join(f"{f:g} N: {_fmt(v, 2)} deg" for f, v in sorted(got.items()))
-    if rel and len(rel) == len(paper) and max(rel.values()) <= NUMERIC_REL_TOL:
+    ours = "; ".join(f"{f:g} N: {_fmt(v, 2)} deg" for f, v in sorted(cells.items()))
+    if len(rel) == len(paper) and max(rel.values()) <= NUMERIC_REL_TOL:
         verdict = "reproduced"
     elif increasing:
         verdict = "partly"
@@ -544,13 +575,12 @@ def _c11(inp: _Inputs) -> Claim:
     mus = inp.paper_text("friction_coefficients")
     paper_sd = inp.paper_table("table8_friction")["steady_state_sd_deg"]
     rows = sorted(((float(r["static_friction_coefficient"]), r) for _, r in t.iterrows()), key=lambda x: x[0])
+    _require("table8_friction", [f"mu {mu:g}" for mu, _ in rows], [f"mu {float(mu):g}" for mu in mus])
     no_overturn = all(r["outcome"] == "completed" for _, r in rows)
     sds = {mu: _num(r["steady_state_sd_deg"]) for mu, r in rows}
-    hi = max(sds) if sds else None
+    hi = max(sds)
     others = [v for m, v in sds.items() if m != hi and v is not None]
-    larger_at_high = bool(
-        hi is not None and sds[hi] is not None and others and sds[hi] >= LARGER_SD_FACTOR * max(others)
-    )
+    larger_at_high = bool(sds[hi] is not None and others and sds[hi] >= LARGER_SD_FACTOR * max(others))
     ours = "; ".join(
         f"mu {mu:g}: {r['outcome']}, SD {_fmt(r['steady_state_sd_deg'], 3)} deg, slip "
         f"{_fmt(r['slip_time_fraction'], 2)} of the time, max motor speed "
@@ -676,14 +706,19 @@ def _c12(inp: _Inputs) -> Claim:
 def _c13(inp: _Inputs) -> Claim:
     t = inp.table("fig6_prototype_metrics")
     angles = inp.paper_text("prototype_initial_angles")
-    src = set(t["source"].astype(str))
-    twin = any("twin" in s for s in src)
-    ok = all(str(r["failed"]).lower() == "false" for _, r in t.iterrows())
+    twin = any("twin" in s for s in t["source"].astype(str))
+    if not twin:  # lab logs decide the claim: one at every initial angle of Fig. 6
+        tilts = [f"{_key(a)} deg" for a in t["initial_tilt_deg"]]
+        _require("fig6_prototype_metrics", tilts, [f"{_key(a)} deg" for a in angles])
+    # recovered: not failed, and back within the tolerance band (settled)
+    lost = [
+        r["label"] for _, r in t.iterrows() if str(r["failed"]).lower() != "false" or not _settled(r["settling_time_s"])
+    ]
     ours = "; ".join(
         f"{r['label']}: settling {r['settling_time_s']}, e_ss {_fmt(r['steady_state_error_deg'], 2)} deg"
         for _, r in t.iterrows()
     )
-    verdict = "not testable" if twin else ("reproduced" if ok else "not reproduced")
+    verdict = "not testable" if twin else ("not reproduced" if lost else "reproduced")
     reason = (
         (
             "The paper's prototype logs are not public; these are logs of our simulated prototype twin (hybrid "
@@ -692,7 +727,8 @@ def _c13(inp: _Inputs) -> Claim:
             "(prototype.manifest) to test the claim."
         )
         if twin
-        else "Lab logs supplied through the manifest."
+        else "Lab logs supplied through the manifest"
+        + (f"; {_and(lost)} did not recover (failed, or did not settle)." if lost else ".")
     )
     return Claim(
         "Fig. 6 / Sect. 4.3.7",
@@ -709,6 +745,8 @@ def _c14(inp: _Inputs) -> Claim:
 
     audit = pd.read_csv(inp.results / "audit" / "paper_consistency.csv", keep_default_na=False)
     numeric = audit[audit["verdict"] != "note"]
+    if numeric.empty:
+        raise LookupError("paper_consistency: no derivation checked")
     bad = numeric[numeric["verdict"] != "consistent"]
     notes = audit[audit["verdict"] == "note"]
     ours = f"{len(numeric) - len(bad)}/{len(numeric)} derivations consistent; {len(notes)} notes; errata: " + "; ".join(
@@ -758,7 +796,7 @@ def evaluate_claims(
     for i, fn in enumerate(CLAIMS, start=1):
         try:
             rows.append(fn(inp).row(i))
-        except (FileNotFoundError, KeyError, IndexError) as exc:
+        except (FileNotFoundError, LookupError) as exc:  # LookupError: KeyError, IndexError, a missing row
             rows.append(Claim("-", f"claim {i}", "-", "-", "not testable", f"output missing: {exc}").row(i))
     return pd.DataFrame(rows, columns=CLAIM_COLUMNS)
 
