@@ -440,7 +440,10 @@ def test_every_job_imported_only_its_declared_code_inputs(work):
     # (tests/import_record/sitecustomize.py): each must be among the job's declared code inputs,
     # dynamic imports through the controller and plant registries included.
     records = import_records(work)
+    # the forensics rules are not part of the default target, which the cold run built; their
+    # declared code inputs are still checked statically (tests/test_code_inputs.py)
     included = re.findall(r'^include: "(.+)"$', (work / "Snakefile").read_text(), re.M)
+    included = [smk for smk in included if not smk.endswith("/forensics.smk")]
     rules = {rule for smk in included for rule in re.findall(r"^rule (\w+):", (work / smk).read_text(), re.M)}
     assert {r["rule"] for r in records} == rules, "a rule's jobs left no import record"
     for r in records:
