@@ -35,3 +35,5 @@ rule forensics:
     input:
         "results/forensics/time_optimal_bounds.csv",
         "results/forensics/time_optimal_claims.csv",
+        "results/forensics/hypotheses.csv",
+        "results/forensics/claim_sensitivity.csv",

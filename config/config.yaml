@@ -161,6 +161,11 @@ studies:
     rk4_substeps: 4
     max_pitch_deg: 90.0   # deg
     max_time: 20.0        # s
+  forensics:         # ForensicsSettings: the hypothesis search (target `forensics`)
+    families: config/forensics/families.yaml
+    groups: [large_angle, smc, step]  # Tables 5-7 and the step numbers; all groups: profiles/forensics_full.yaml
+    factorial_families: 3   # stage two: 2^3 - 1 - 3 = 4 combined hypotheses
+    paper_fit: config/profiles/paper_fit.yaml
   montecarlo:        # MonteCarloSettings: occupant mass, friction, sensor noise, pulse
     n_samples: 40
     n_chunks: 2

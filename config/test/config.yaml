@@ -22,4 +22,6 @@ studies:
   timing: {trials: 2, controllers: [nmpc, hybrid], initial_angle_deg: 45.0, duration: 1.0}
   friction: {coefficients: [0.1], controller: hybrid, initial_angle_deg: 10.0, duration: 1.0}
   recoverable: {controllers: [lqr, hybrid], u_max_values: [60.0, 100.0], tolerance_deg: 4.0, duration: 2.0, check_controller: lqr, check_u_max: 80.0, check_step_deg: 30.0}
+  time_optimal: {u_max_values: [80.0, 120.0], intervals: 20}  # every claimed angle, two bounds
+  forensics: {families: config/test/families.yaml, groups: [threshold, large_angle, smc, pulse, step, friction], factorial_families: 2, paper_fit: results/forensics/paper_fit.yaml}
   montecarlo: {n_samples: 6, n_chunks: 2, controllers: [lqr, hybrid_adaptive], duration: 2.0, pulse_onset_range: [0.5, 1.0]}

@@ -797,6 +797,38 @@ class TimeOptimalSettings:
 
 
 @dataclass(frozen=True)
+class ForensicsSettings:
+    """The hypothesis search of the forensic reproduction (``studies.forensics``,
+    :mod:`hybridbalance.forensics.search`, target ``forensics``)."""
+
+    families: str = "config/forensics/families.yaml"
+    """The hypothesis families (a path relative to the working directory): the paper's unstated
+    assumptions, each level a set of config overrides."""
+    groups: tuple[str, ...] = ("large_angle", "smc", "step")
+    """The groups of runs every hypothesis recomputes, among ``threshold`` (Tables 2-3),
+    ``large_angle`` (Table 5), ``smc`` (Tables 6-7), ``pulse``, ``step`` and ``friction``
+    (Table 8). The default, the settling-time and disturbance tables where the reproduction
+    fails most, is what fits the 15 min budget on 2 cores (about 400 runs with stage two); every
+    group is ``config/profiles/forensics_full.yaml``. Table 4 (about 50 runs per hypothesis) is
+    not among the choices. A table not rebuilt has distance 'not computed'; the total is the mean
+    over the tables rebuilt, the same set for every hypothesis."""
+    factorial_families: int = 3
+    """Families of stage two (-): the full factorial over the default and the best level of the
+    families whose best level lowers the total distance most; 3 gives 4 combined hypotheses."""
+    paper_fit: str = "config/profiles/paper_fit.yaml"
+    """Where the best-fitting assumption set is written, as a config override file."""
+
+    def __post_init__(self) -> None:
+        known = ("threshold", "large_angle", "smc", "pulse", "step", "friction")
+        _check(
+            bool(self.groups) and all(g in known for g in self.groups) and len(set(self.groups)) == len(self.groups),
+            f"studies.forensics.groups: need distinct groups among {list(known)}",
+        )
+        _check(0 <= self.factorial_families <= 6, "studies.forensics.factorial_families: need 0 to 6")
+        _check(bool(self.families.strip()) and bool(self.paper_fit.strip()), "studies.forensics: empty path")
+
+
+@dataclass(frozen=True)
 class StudiesSettings:
     """One section per study (config section ``studies``)."""
 
@@ -812,6 +844,7 @@ class StudiesSettings:
     recoverable: RecoverableSettings = field(default_factory=RecoverableSettings)
     montecarlo: MonteCarloSettings = field(default_factory=MonteCarloSettings)
     time_optimal: TimeOptimalSettings = field(default_factory=TimeOptimalSettings)
+    forensics: ForensicsSettings = field(default_factory=ForensicsSettings)
 
 
 @dataclass(frozen=True)

@@ -113,14 +113,16 @@ def canonical(value):
     return value
 
 
-def subconfig(*paths, drop=()):
+def subconfig(*paths, drop=(), cfg=None):
     """The config values at dotted ``paths`` as a nested mapping (what a rule's code reads).
 
-    ``drop`` lists dotted keys to leave out (values a wildcard overrides)."""
+    ``drop`` lists dotted keys to leave out (values a wildcard overrides); ``cfg`` is the config
+    to read (the workflow's by default; a hypothesis' merged config in forensics.smk).
+    """
     out = {}
     for path in paths:
         keys = path.split(".")
-        src = config
+        src = config if cfg is None else cfg
         for k in keys:
             src = src.get(k, {}) if isinstance(src, dict) else {}
         dst = out
@@ -136,7 +138,7 @@ def subconfig(*paths, drop=()):
     return canonical(out)
 
 
-def run_config(controller, *study_paths, drop=()):
+def run_config(controller, *study_paths, drop=(), cfg=None):
     """Config of one closed-loop run: model, simulation, the controller's sections, the study's keys."""
     return subconfig(
         "parameters",
@@ -146,14 +148,15 @@ def run_config(controller, *study_paths, drop=()):
         *CONTROLLER_SECTIONS[controller],
         *study_paths,
         drop=drop,
+        cfg=cfg,
     )
 
 
-def threshold_run_config(wildcards):
+def threshold_run_config(wildcards, cfg=None):
     paths = ["studies.threshold.initial_angle_deg", "studies.threshold.duration"]
     if fmt_factor(wildcards.mass) != "1.00" or fmt_factor(wildcards.length) != "1.00":
         paths.append("studies.sensitivity.controller_knows_parameters")
-    return run_config("hybrid", *paths, drop=["hybrid.theta_sw"])
+    return run_config("hybrid", *paths, drop=["hybrid.theta_sw"], cfg=cfg)
 
 
 def threshold_run(mass, length, theta_sw, ext="csv"):
@@ -226,6 +229,28 @@ def reaction_torque_runs(which, ext):
         s = STUDIES["smc_benchmark"]
         cases = [(c, a) for c in s["controllers"] for a in s["initial_angles_deg"]]
     return [f"results/runs/reaction_torque/{c}_{fmt_num(a)}deg.{ext}" for c, a in cases]
+
+
+def disturbance_run_config(kind, cfg=None):
+    # The force is the wildcard; the list of magnitudes and the pulse table's recovery band
+    # are not read by a run (so adding a magnitude runs only that case).
+    return run_config(
+        "hybrid",
+        f"studies.{kind}",
+        drop=[f"studies.{kind}.magnitudes_N", "studies.pulse.recovery_band_fraction"],
+        cfg=cfg,
+    )
+
+
+def friction_run_config(cfg=None):
+    c = config if cfg is None else cfg
+    return run_config(
+        c["studies"]["friction"]["controller"],
+        "contact",
+        "studies.friction",
+        drop=["contact.mu", "studies.friction.coefficients"],
+        cfg=cfg,
+    )
 
 
 def disturbance_runs(kind, ext):
@@ -422,3 +447,207 @@ def time_optimal_jobs():
         for a in s["initial_angles_deg"]
         for u in s["u_max_values"]
     ]
+
+
+# The hypothesis search (hybridbalance.forensics.search). A hypothesis is the base config with a
+# family level's overrides; its runs are the studies' own cases under that config. A run is named
+# by a digest of what it reads (its kind, its case and its config subset, the same subsets the
+# study rules pass), so a run two hypotheses share (an SMC run under an NMPC-only family, every
+# run under a settling-time definition) is one job. Everything is built on demand: the default
+# target never reads the families file.
+import functools
+import hashlib
+import json
+
+FORENSICS = STUDIES["forensics"]
+FORENSIC_RUNS = {}  # digest -> {"kind", "case", "cfg"}
+
+
+def _forensic_run(kind, case, cfg):
+    spec = canonical({"kind": kind, "case": case, "cfg": cfg})
+    digest = hashlib.sha256(json.dumps(spec, sort_keys=True).encode()).hexdigest()[:16]
+    FORENSIC_RUNS[digest] = spec
+    return f"results/forensics/runs/{kind}/{digest}"
+
+
+def _hypothesis_groups(cfg):
+    """{group: run prefixes} of one merged config (the smc group: [SMC runs, Table 7 runs])."""
+    from types import SimpleNamespace
+
+    s = cfg["studies"]
+    groups = {}
+    for g in FORENSICS["groups"]:
+        if g == "threshold":
+            w = SimpleNamespace(mass=1, length=1)
+            groups[g] = [
+                _forensic_run(
+                    "threshold",
+                    {"theta_sw": float(c), "mass": 1.0, "length": 1.0},
+                    threshold_run_config(w, cfg=cfg),
+                )
+                for c in s["threshold"]["candidates"]
+            ]
+        elif g in ("large_angle", "smc"):
+            angle = lambda c, a, d: _forensic_run(
+                "angle",
+                {"controller": c, "angle": float(a), "duration": float(d)},
+                run_config(c, cfg=cfg),
+            )
+            d = s["large_angle"]["duration"]
+            if g == "large_angle":
+                la = s["large_angle"]
+                groups[g] = [
+                    angle(c, a, d)
+                    for a in la["initial_angles_deg"]
+                    for c in la["controllers"]
+                ]
+            else:
+                sb = s["smc_benchmark"]
+                groups[g] = [
+                    [angle("smc", a, d) for a in sb["initial_angles_deg"]],
+                    [
+                        angle(c, a, d)
+                        for c in sb["controllers"]
+                        for a in sb["initial_angles_deg"]
+                    ],
+                ]
+        elif g in ("pulse", "step"):
+            groups[g] = [
+                _forensic_run(
+                    "disturbance",
+                    {"kind": g, "force": float(m)},
+                    disturbance_run_config(g, cfg=cfg),
+                )
+                for m in s[g]["magnitudes_N"]
+            ]
+        else:
+            groups[g] = [
+                _forensic_run(
+                    "friction", {"mu": float(m)}, friction_run_config(cfg=cfg)
+                )
+                for m in s["friction"]["coefficients"]
+            ]
+    return groups
+
+
+@functools.cache
+def forensic_families():
+    from hybridbalance.forensics.families import load_families
+
+    return load_families(FORENSICS["families"], base=config)
+
+
+def _plan(hyps, stage):
+    from hybridbalance.config import merge_mappings
+    from hybridbalance.forensics.search import hypothesis_id
+
+    out = {}
+    for h in hyps:
+        cfg = merge_mappings(config, h.overrides)
+        out[hypothesis_id(h)] = {
+            "hypothesis": h,
+            "stage": stage,
+            "cfg": cfg,
+            "groups": _hypothesis_groups(cfg),
+        }
+    return out
+
+
+@functools.cache
+def forensic_stage_one():
+    from hybridbalance.forensics.families import hypotheses
+
+    return _plan(hypotheses(forensic_families()), "one factor")
+
+
+def forensic_stage_two():
+    """Stage two's plan, from stage one's table (after the checkpoint has run)."""
+    import pandas as pd
+
+    from hybridbalance.forensics.search import factorial
+
+    one = pd.read_csv(
+        checkpoints.forensic_one_factor.get().output.table, keep_default_na=False
+    )
+    hyps = factorial(one, forensic_families(), int(FORENSICS["factorial_families"]))
+    return _plan(hyps, "factorial")
+
+
+def forensic_hypothesis(hyp):
+    plan = forensic_stage_one()
+    if hyp in plan:
+        return plan[hyp]
+    plan = forensic_stage_two()
+    if hyp in plan:
+        return plan[hyp]
+    raise ValueError(
+        f"{FORENSICS['families']}: no hypothesis {hyp!r} in the search "
+        f"(stage one: {sorted(forensic_stage_one())}; stage two: {sorted(plan)})"
+    )
+
+
+def forensic_run_spec(digest):
+    if digest not in FORENSIC_RUNS:
+        forensic_stage_one()
+    if digest not in FORENSIC_RUNS:
+        forensic_stage_two()
+    if digest not in FORENSIC_RUNS:
+        raise ValueError(
+            f"results/forensics/runs: no run {digest!r} in the search's plan"
+        )
+    return FORENSIC_RUNS[digest]
+
+
+def _prefixes(groups):
+    for g, runs in groups.items():
+        for r in runs:
+            if isinstance(r, list):
+                yield from r
+            else:
+                yield r
+
+
+def forensic_hypothesis_inputs(wildcards):
+    groups = forensic_hypothesis(wildcards.hyp)["groups"]
+    return [
+        f"{p}.{e}" for p in dict.fromkeys(_prefixes(groups)) for e in ("csv", "json")
+    ]
+
+
+def forensic_hypothesis_params(wildcards):
+    from hybridbalance.forensics.families import overrides_text
+
+    p = forensic_hypothesis(wildcards.hyp)
+    h = p["hypothesis"]
+    return {
+        "family": h.family,
+        "level": h.level,
+        "overrides": canonical(dict(h.overrides)),
+        "stage": p["stage"],
+        "groups": p["groups"],
+        "cfg": subconfig(
+            "parameters",
+            "metrics",
+            "studies.smc_benchmark.controllers",
+            "studies.pulse",
+            *REPORT_SETTINGS,
+            cfg=p["cfg"],
+        ),
+    }
+
+
+def forensic_summaries(stage):
+    plan = forensic_stage_one() if stage == 1 else forensic_stage_two()
+    return [f"results/forensics/h/{h}/summary.json" for h in plan]
+
+
+def forensic_run_choices(digest):
+    """The controller and plant a forensic run builds (code()'s registry choices)."""
+    spec = forensic_run_spec(digest)
+    if spec["kind"] == "friction":
+        controller = spec["cfg"]["studies"]["friction"]["controller"]
+        return {"controllers": [controller], "plants": ["contact"]}
+    return {
+        "controllers": [spec["case"].get("controller", "hybrid")],
+        "plants": ["ode"],
+    }

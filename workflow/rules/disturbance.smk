@@ -14,16 +14,7 @@ rule disturbance_run:
     conda:
         ENV
     params:
-        # The force is the wildcard; the list of magnitudes and the pulse table's recovery band
-        # are not read by a run (so adding a magnitude runs only that case).
-        cfg=lambda w: run_config(
-            "hybrid",
-            f"studies.{w.kind}",
-            drop=[
-                f"studies.{w.kind}.magnitudes_N",
-                "studies.pulse.recovery_band_fraction",
-            ],
-        ),
+        cfg=lambda w: disturbance_run_config(w.kind),
     script:
         "../scripts/disturbance_run.py"
 

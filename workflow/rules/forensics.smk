@@ -53,3 +53,84 @@ rule time_optimal_claims:
         cfg=subconfig(*TIME_OPTIMAL_KEYS),
     script:
         "../scripts/time_optimal_claims.py"
+
+
+# The hypothesis search (hybridbalance.forensics.search; the plan and its helpers: common.smk):
+# a job per run, keyed by what it reads, a job per hypothesis (its tables, distances and claims),
+# stage one as a checkpoint, stage two planned from it, then the search's outputs.
+
+
+rule forensic_run:
+    input:
+        code=lambda w: code("forensic_run", **forensic_run_choices(w.digest)),
+    output:
+        trajectory="results/forensics/runs/{kind}/{digest}.csv",
+        meta="results/forensics/runs/{kind}/{digest}.json",
+    log:
+        "logs/forensic_run/{kind}_{digest}.log",
+    benchmark:
+        "benchmarks/out/forensic_run/{kind}_{digest}.tsv"
+    wildcard_constraints:
+        kind="threshold|angle|disturbance|friction",
+        digest=r"[0-9a-f]{16}",
+    conda:
+        ENV
+    params:
+        spec=lambda w: forensic_run_spec(w.digest),
+    script:
+        "../scripts/forensic_run.py"
+
+
+rule forensic_hypothesis:
+    input:
+        runs=forensic_hypothesis_inputs,
+        audit="results/audit/paper_consistency.csv",
+        paper=PAPER_TABLES,
+        code=code("forensic_hypothesis", controllers=[], plants=[]),
+    output:
+        summary="results/forensics/h/{hyp}/summary.json",
+    log:
+        "logs/forensic_hypothesis/{hyp}.log",
+    wildcard_constraints:
+        hyp=r"[a-z0-9.+_-]+",
+    conda:
+        ENV
+    params:
+        h=forensic_hypothesis_params,
+        paper_dir=lambda w, input: os.path.dirname(input.paper[0]),
+    script:
+        "../scripts/forensic_hypothesis.py"
+
+
+checkpoint forensic_one_factor:
+    input:
+        summaries=lambda w: forensic_summaries(1),
+        code=code("forensic_collect", controllers=[], plants=[]),
+    output:
+        table="results/forensics/one_factor.csv",
+    log:
+        "logs/forensic_one_factor/forensic_one_factor.log",
+    conda:
+        ENV
+    script:
+        "../scripts/forensic_collect.py"
+
+
+rule forensic_search:
+    input:
+        summaries=lambda w: forensic_summaries(1) + forensic_summaries(2),
+        code=code("forensic_search", controllers=[], plants=[]),
+    output:
+        hypotheses="results/forensics/hypotheses.csv",
+        claims="results/forensics/claim_sensitivity.csv",
+        paper_fit=FORENSICS["paper_fit"],
+        tornado=figure("fig_forensics_tornado"),
+        matrix=figure("fig_forensics_verdicts"),
+    log:
+        "logs/forensic_search/forensic_search.log",
+    conda:
+        ENV
+    params:
+        families=FORENSICS["families"],
+    script:
+        "../scripts/forensic_search.py"

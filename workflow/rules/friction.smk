@@ -19,12 +19,7 @@ rule friction_run:
     conda:
         ENV
     params:
-        cfg=run_config(
-            STUDIES["friction"]["controller"],
-            "contact",
-            "studies.friction",
-            drop=["contact.mu", "studies.friction.coefficients"],
-        ),
+        cfg=friction_run_config(),
     script:
         "../scripts/friction_run.py"
 

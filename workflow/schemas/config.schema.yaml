@@ -405,6 +405,15 @@ properties:
           rk4_substeps: {type: integer, description: "RK4 steps per control interval (-).", default: 4, minimum: 1, maximum: 100}
           max_pitch_deg: {type: number, description: "Path bound on |theta| (deg).", default: 90.0, exclusiveMinimum: 0, maximum: 180}
           max_time: {type: number, description: "Upper bound on the free final time (s).", default: 20.0, exclusiveMinimum: 0, maximum: 600}
+      forensics:
+        description: "Hypothesis search of the forensic reproduction (hybridbalance.forensics.search, target forensics)."
+        type: object
+        additionalProperties: false
+        properties:
+          families: {type: string, minLength: 1, description: "Hypothesis families file, relative to the working directory (-).", default: config/forensics/families.yaml}
+          groups: {type: array, minItems: 1, uniqueItems: true, items: {type: string, enum: [threshold, large_angle, smc, pulse, step, friction]}, description: "Groups of runs every hypothesis recomputes (-).", default: [large_angle, smc, step]}
+          factorial_families: {type: integer, minimum: 0, maximum: 6, description: "Families combined in the stage-two factorial (-).", default: 3}
+          paper_fit: {type: string, minLength: 1, description: "Output path of the best-fit override file (-).", default: config/profiles/paper_fit.yaml}
       friction:
         description: "Flat-ground friction study, Sect. 4.3.6, Table 8 / Fig. C1 (hybridbalance.studies.friction), on the contact plant."
         type: object

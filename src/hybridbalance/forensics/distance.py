@@ -137,6 +137,8 @@ TABLES: tuple[TableSpec, ...] = (
 
 NOT_SETTLED = "not settled"
 FAILED = "failed"
+NOT_COMPUTED = "not computed"
+"""A table distance without our table (the search did not rebuild it)."""
 
 
 def _number(text: str) -> float | None:
@@ -260,7 +262,7 @@ def distances(
 def as_row(table_distances: Sequence[TableDistance], total: float | None) -> Mapping[str, object]:
     """``distance_<table>`` columns and ``distance_total``; a table not computed is ``not computed``."""
     row: dict[str, object] = {
-        f"distance_{d.table}": d.distance if d.distance is not None else "not computed" for d in table_distances
+        f"distance_{d.table}": d.distance if d.distance is not None else NOT_COMPUTED for d in table_distances
     }
-    row["distance_total"] = total if total is not None else "not computed"
+    row["distance_total"] = total if total is not None else NOT_COMPUTED
     return row

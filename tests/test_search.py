@@ -1,0 +1,162 @@
+"""The hypothesis search: hypothesis names, the stage-two design, the collected tables, the
+best fit and the profile it writes (which the config loader must accept)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+from hybridbalance.config import load_config
+from hybridbalance.forensics.families import Family, Hypothesis
+from hybridbalance.forensics.search import (
+    NOT_RECOMPUTED,
+    best_fit,
+    collect,
+    evaluate_hypothesis,
+    factorial,
+    hypothesis_id,
+    paper_fit_text,
+)
+
+REPO = Path(__file__).resolve().parents[1]
+H = Hypothesis
+
+
+def test_hypothesis_ids_are_folder_names_and_distinct():
+    assert hypothesis_id(H("default", "default", {})) == "default"
+    assert hypothesis_id(H("u_max", "1000 (unbounded)", {})) == "u_max--1000-unbounded"
+    assert hypothesis_id(H("sample_time", "5 ms", {})) == "sample_time--5-ms"
+    assert hypothesis_id(H("a+b", "1+x y", {})) == "a--1+b--x-y"
+    with pytest.raises(ValueError, match="as many families as levels"):
+        hypothesis_id(H("a+b", "1", {}))
+    with pytest.raises(ValueError, match="no letter or digit"):
+        hypothesis_id(H("a", "%%", {}))
+
+
+FAMS = (
+    Family("a", "r", (H("a", "1", {"simulation": {"u_max": 40.0}}), H("a", "2", {"simulation": {"u_max": 120.0}}))),
+    Family("b", "r", (H("b", "x", {"nmpc": {"horizon": 30}}),)),
+    Family("c", "r", (H("c", "y", {"hybrid": {"hysteresis": 0.01}}),)),
+    Family("d", "r", (H("d", "z", {"metrics": {"tolerance_fraction": 0.02}}),)),
+)
+
+
+def one_factor(totals):
+    rows = [{"family": "default", "level": "default", "distance_total": totals.pop("default")}]
+    rows += [{"family": f, "level": lv, "distance_total": t} for (f, lv), t in totals.items()]
+    return pd.DataFrame(rows)
+
+
+def test_factorial_combines_the_best_level_of_the_families_that_gain_most():
+    df = one_factor(
+        {"default": 1.0, ("a", "1"): 0.9, ("a", "2"): 0.5, ("b", "x"): 0.8, ("c", "y"): 0.95, ("d", "z"): 1.2}
+    )
+    hyps = factorial(df, FAMS, 2)  # a (gain 0.5, at level 2) and b (0.2); c gains less, d none
+    assert [(h.family, h.level) for h in hyps] == [("a+b", "2+x")]
+    assert hyps[0].overrides == {"simulation": {"u_max": 120.0}, "nmpc": {"horizon": 30}}
+    three = factorial(df, FAMS, 3)
+    assert [(h.family, h.level) for h in three] == [("a+b", "2+x"), ("a+c", "2+y"), ("b+c", "x+y"), ("a+b+c", "2+x+y")]
+    assert factorial(df, FAMS, 4) == three  # d does not lower the total: never combined
+    assert factorial(df, FAMS, 1) == [] and factorial(df, FAMS, 0) == []
+
+
+def test_factorial_ignores_levels_without_a_total_and_rejects_a_key_two_families_set():
+    df = one_factor({"default": 1.0, ("a", "1"): "not computed", ("a", "2"): 0.5, ("b", "x"): 0.8})
+    assert [h.level for h in factorial(df, FAMS, 2)] == ["2+x"]
+    clash = (FAMS[0], Family("e", "r", (H("e", "w", {"simulation": {"u_max": 60.0}}),)))
+    df = one_factor({"default": 1.0, ("a", "1"): 0.5, ("a", "2"): 0.9, ("e", "w"): 0.5})
+    with pytest.raises(ValueError, match="both set simulation.u_max"):
+        factorial(df, clash, 2)
+
+
+def summary(id_, family, level, total, t5, verdicts, stage="one factor"):
+    return {
+        "id": id_,
+        "stage": stage,
+        "family": family,
+        "level": level,
+        "overrides": "",
+        "overrides_mapping": {},
+        "distance_table2": 0.1,
+        "distance_table3": 0.2,
+        "distance_table4": "not computed",
+        "distance_table5": t5,
+        "distance_table6": 0.3,
+        "distance_table7": 0.0,
+        "distance_table8": 0.4,
+        "distance_step": 0.5,
+        "distance_total": total,
+        "claims_reproduced": sum(v == "reproduced" for v in verdicts),
+        "claims_partly": sum(v == "partly" for v in verdicts),
+        "claims": [{"claim_id": i, "verdict": v, "ours": "o", "reason": "r"} for i, v in enumerate(verdicts, 1)],
+    }
+
+
+def test_collect_gives_one_row_per_hypothesis_and_one_per_claim_and_hypothesis():
+    s = [
+        summary("default", "default", "default", 1.0, 1.0, ["reproduced", "partly"]),
+        summary("a--1", "a", "1", 0.8, 1.2, ["partly", NOT_RECOMPUTED]),
+    ]
+    hyp, claims = collect(s)
+    assert list(hyp["hypothesis"]) == ["default", "a--1"]
+    assert list(hyp.loc[0, ["claims_reproduced", "claims_partly"]]) == [1, 1]
+    assert hyp.loc[0, "tables_not_recomputed"] == "table4"
+    assert len(claims) == 4 and list(claims["claim_id"]) == [1, 1, 2, 2]
+    assert list(claims["verdict"]) == ["reproduced", "partly", "partly", NOT_RECOMPUTED]
+    assert {"distance_table2", "distance_step", "distance_total", "overrides", "family", "level"} <= set(hyp.columns)
+
+
+def test_best_fit_is_closer_than_the_default_in_total_and_on_table5():
+    s = [
+        summary("default", "default", "default", 1.0, 1.0, []),
+        summary("a--1", "a", "1", 0.5, 1.2, []),  # least total, but farther on Table 5
+        summary("b--x", "b", "x", 0.7, 0.9, []),
+        summary("e--w", "e", "w", 0.8, 0.5, []),
+        summary("c--y", "c", "y", "not computed", 0.1, []),
+        summary("f--v", "f", "v", 1.1, 0.2, []),  # closer on Table 5 only
+    ]
+    hyp, _ = collect(s)
+    assert best_fit(hyp)["hypothesis"] == "b--x"
+    hyp, _ = collect([s[0], s[1], s[5]])
+    assert best_fit(hyp)["hypothesis"] == "default"  # none closer in both: nothing is fitted
+
+
+def test_the_paper_fit_profile_loads_as_an_override_file(tmp_path):
+    hyp, _ = collect(
+        [
+            summary("default", "default", "default", 1.0, 1.0, ["reproduced"]),
+            summary("b--x", "b", "x", 0.7, 0.9, ["partly"]),
+        ]
+    )
+    overrides = {"nmpc": {"horizon": 30}, "simulation": {"u_max": 120.0}}
+    text = paper_fit_text(best_fit(hyp), overrides, hyp.iloc[0])
+    assert "total: 0.7000 (default 1.0000); Table 5: 0.9000 (default 1.0000)" in text
+    assert yaml.safe_load(text) == overrides
+    profile = tmp_path / "paper_fit.yaml"
+    profile.write_text(text)
+    cfg = load_config([REPO / "config" / "config.yaml", profile])
+    assert cfg["nmpc"]["horizon"] == 30 and cfg["simulation"]["u_max"] == 120.0
+    assert (
+        cfg["simulation"]["sample_time"] == load_config([REPO / "config" / "config.yaml"])["simulation"]["sample_time"]
+    )
+
+
+def test_a_claim_whose_table_the_search_did_not_rebuild_is_not_recomputed(tmp_path):
+    paper = REPO / "config" / "paper"
+    (tmp_path / "tables").mkdir()
+    out = evaluate_hypothesis(H("default", "default", {}), tmp_path, paper, {})
+    verdicts = {c["claim_id"]: c["verdict"] for c in out["claims"]}
+    assert len(verdicts) == 14 and set(verdicts.values()) == {NOT_RECOMPUTED}
+    assert out["distance_total"] == "not computed" and out["claims_reproduced"] == 0
+    json.dumps(out)  # a summary is JSON
+
+
+def test_an_unknown_run_kind_is_named(tmp_path):
+    from hybridbalance.forensics.search import run_case
+
+    with pytest.raises(ValueError, match="unknown run kind 'sweep'"):
+        run_case("sweep", {}, {}, tmp_path / "t.csv", tmp_path / "t.json")

@@ -1,0 +1,9 @@
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")
+
+"""The search's outputs: hypotheses.csv, claim_sensitivity.csv, the figures and the best-fit profile."""
+from hybridbalance.forensics.search import write_search
+
+o = snakemake.output
+write_search(snakemake.input.summaries, o.hypotheses, o.claims, o.paper_fit, o.tornado, o.matrix)
