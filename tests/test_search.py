@@ -156,7 +156,7 @@ def test_a_claim_whose_table_the_search_did_not_rebuild_is_not_recomputed(tmp_pa
 
 
 def test_an_unknown_run_kind_is_named(tmp_path):
-    from hybridbalance.forensics.search import run_case
+    from hybridbalance.forensics.runs import run_case
 
     with pytest.raises(ValueError, match="unknown run kind 'sweep'"):
         run_case("sweep", {}, {}, tmp_path / "t.csv", tmp_path / "t.json")

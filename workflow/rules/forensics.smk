@@ -119,6 +119,7 @@ checkpoint forensic_one_factor:
 rule forensic_search:
     input:
         summaries=lambda w: forensic_summaries(1) + forensic_summaries(2),
+        paper=PAPER_TABLES,
         code=code("forensic_search", controllers=[], plants=[]),
     output:
         hypotheses="results/forensics/hypotheses.csv",
@@ -126,11 +127,12 @@ rule forensic_search:
         paper_fit=FORENSICS["paper_fit"],
         tornado=figure("fig_forensics_tornado"),
         matrix=figure("fig_forensics_verdicts"),
+        report="paper_figures/forensics.md",
     log:
         "logs/forensic_search/forensic_search.log",
     conda:
         ENV
     params:
-        families=FORENSICS["families"],
+        paper_dir=lambda w, input: os.path.dirname(input.paper[0]),
     script:
         "../scripts/forensic_search.py"

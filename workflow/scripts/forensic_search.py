@@ -6,4 +6,13 @@ sys.stderr = open(snakemake.log[0], "w")
 from hybridbalance.forensics.search import write_search
 
 o = snakemake.output
-write_search(snakemake.input.summaries, o.hypotheses, o.claims, o.paper_fit, o.tornado, o.matrix)
+write_search(
+    snakemake.input.summaries,
+    o.hypotheses,
+    o.claims,
+    o.paper_fit,
+    o.tornado,
+    o.matrix,
+    o.report,
+    snakemake.params.paper_dir,
+)

@@ -25,8 +25,6 @@ from hybridbalance.forensics.families import DEFAULT_LEVEL, Family, Hypothesis, 
 
 __all__ = [
     "TABLE_GROUPS",
-    "RUN_KINDS",
-    "run_case",
     "NOT_RECOMPUTED",
     "hypothesis_id",
     "build_tables",
@@ -36,6 +34,8 @@ __all__ = [
     "best_fit",
     "paper_fit_text",
     "write_search",
+    "flips",
+    "report_text",
 ]
 
 # The groups of runs a hypothesis recomputes, and the tables each group's runs make
@@ -68,31 +68,6 @@ def hypothesis_id(h: Hypothesis) -> str:
     if len(fams) != len(levels):
         raise ValueError(f"hypothesis {h.family!r} / {h.level!r}: as many families as levels needed")
     return "+".join(f"{_slug(f)}--{_slug(lv)}" for f, lv in zip(fams, levels))
-
-
-RUN_KINDS = ("angle", "threshold", "disturbance", "friction")
-
-
-def run_case(kind: str, case: Mapping[str, Any], cfg: Mapping[str, Any], trajectory: str | Path, meta: str | Path):
-    """One run of the search: the study function of ``kind`` (the one its pipeline rule calls)
-    on ``case`` under ``cfg``."""
-    if kind == "angle":
-        from hybridbalance.studies.comparison import run_angle_case
-
-        return run_angle_case(cfg, case["controller"], case["angle"], case["duration"], trajectory, meta)
-    if kind == "threshold":
-        from hybridbalance.studies.threshold import run_threshold_case
-
-        return run_threshold_case(cfg, case["theta_sw"], case["mass"], case["length"], trajectory, meta)
-    if kind == "disturbance":
-        from hybridbalance.studies.disturbance import run_disturbance_case
-
-        return run_disturbance_case(cfg, case["kind"], case["force"], trajectory, meta)
-    if kind == "friction":
-        from hybridbalance.studies.friction import run_friction_job
-
-        return run_friction_job(cfg, case["mu"], trajectory, meta)
-    raise ValueError(f"unknown run kind {kind!r}; known: {list(RUN_KINDS)}")
 
 
 def build_tables(
@@ -299,6 +274,8 @@ def write_search(
     paper_fit: str | Path,
     tornado: Sequence[str | Path],
     matrix: Sequence[str | Path],
+    report: str | Path,
+    paper_dir: str | Path,
 ) -> None:
     """Every output of the search from the per-hypothesis summaries."""
     from hybridbalance.figures.forensics import plot_tornado, plot_verdict_matrix
@@ -314,3 +291,89 @@ def write_search(
     Path(paper_fit).write_text(paper_fit_text(best, overrides, default))
     plot_tornado(hyp, *tornado)
     plot_verdict_matrix(claims, *matrix)
+    Path(report).write_text(report_text(hyp, claims, best, Path(summary_files[0]).parents[1], Path(paper_dir)))
+
+
+def flips(claims: pd.DataFrame) -> pd.DataFrame:
+    """Per claim and hypothesis whose verdict differs from the default's (and was recomputed):
+    ``claim_id``, ``hypothesis``, ``family``, ``level``, ``default_verdict``, ``verdict``."""
+    default = claims[claims["hypothesis"] == DEFAULT_LEVEL].set_index("claim_id")["verdict"]
+    c = claims[(claims["hypothesis"] != DEFAULT_LEVEL) & (claims["verdict"] != NOT_RECOMPUTED)]
+    c = c.assign(default_verdict=c["claim_id"].map(default))
+    c = c[(c["verdict"] != c["default_verdict"]) & (c["default_verdict"] != NOT_RECOMPUTED)]
+    return c[["claim_id", "hypothesis", "family", "level", "default_verdict", "verdict"]].reset_index(drop=True)
+
+
+def report_text(hyp: pd.DataFrame, claims: pd.DataFrame, best: pd.Series, h_root: Path, paper_dir: Path) -> str:
+    """``forensics.md``: what the search found, every sentence a number of its tables."""
+    from hybridbalance.reproduction import SIDE_BY_SIDE, _md_table, side_by_side
+
+    default = hyp[hyp["hypothesis"] == DEFAULT_LEVEL].iloc[0]
+    dist_cols = [c for c in hyp.columns if c.startswith("distance_") and (hyp[c] != NOT_COMPUTED).any()]
+    one = hyp[hyp["stage"] == "one factor"]
+    out = [
+        "# Forensic reproduction: what the search found",
+        "",
+        f"{len(one) - 1} one-factor hypotheses over {one['family'].nunique() - 1} families, "
+        f"{(hyp['stage'] == 'factorial').sum()} combined in stage two (`results/forensics/hypotheses.csv`). "
+        "Distances to the paper (`hybridbalance.forensics.distance`; 0 = every cell as printed) are over the "
+        f"tables the search rebuilds ({', '.join(c.removeprefix('distance_') for c in dist_cols[:-1])}); "
+        f"not rebuilt: {default['tables_not_recomputed'] or 'none'}.",
+        "",
+        "## Hypotheses, closest to the paper first",
+        "",
+    ]
+    ranked = hyp.assign(_t=pd.to_numeric(hyp["distance_total"], errors="coerce")).sort_values(["_t", "hypothesis"])
+    cols = ["hypothesis", "stage", *dist_cols, "claims_reproduced", "claims_partly"]
+    out += [_md_table(ranked[cols]), ""]
+    out += ["## Claims: the hypotheses that change a verdict", ""]
+    f = flips(claims)
+    dv = claims[claims["hypothesis"] == DEFAULT_LEVEL].set_index("claim_id")["verdict"]
+    for cid in sorted(claims["claim_id"].unique()):
+        sub = f[f["claim_id"] == cid]
+        if dv.get(cid) == NOT_RECOMPUTED:
+            out.append(f"- Claim {cid}: not recomputed by the search (its tables are not rebuilt).")
+        elif sub.empty:
+            out.append(f"- Claim {cid}: {dv.get(cid)} under the default and under every searched hypothesis.")
+        else:
+            changes = "; ".join(f"{r.family} = {r.level}: {r.verdict}" for r in sub.itertuples())
+            out.append(f"- Claim {cid}: {dv.get(cid)} under the default; {changes}.")
+    rec = claims[claims["verdict"] != NOT_RECOMPUTED]
+    never = sorted(set(rec["claim_id"]) - set(rec.loc[rec["verdict"] == "reproduced", "claim_id"]))
+    out += [
+        "",
+        "## What would make the paper's numbers come out",
+        "",
+        "Claims no searched assumption reproduces: " + (", ".join(map(str, never)) or "none") + ".",
+        "",
+    ]
+    if best["hypothesis"] == DEFAULT_LEVEL:
+        out += ["No searched hypothesis is closer to the paper than our default both in total and on Table 5.", ""]
+        return "\n".join(out)
+    out += [
+        f"Best fit: `{best['hypothesis']}` ({best['stage']}; `{best['overrides']}`), written to the profile "
+        f"`paper_fit.yaml`. Distance in total {float(best['distance_total']):.4f} against the default's "
+        f"{float(default['distance_total']):.4f}; Table 5 {float(best['distance_table5']):.4f} against "
+        f"{float(default['distance_table5']):.4f}; claims reproduced {best['claims_reproduced']} "
+        f"(default {default['claims_reproduced']}), partly {best['claims_partly']}"
+        f" (default {default['claims_partly']}).",
+        "",
+    ]
+    for title, name, keys in SIDE_BY_SIDE:
+        d_dir, b_dir = h_root / DEFAULT_LEVEL, h_root / str(best["hypothesis"])
+        if not (d_dir / "tables" / f"{name}.csv").is_file():
+            continue
+        d = side_by_side(name, d_dir, paper_dir, keys)
+        b = side_by_side(name, b_dir, paper_dir, keys)
+        ours = [c for c in b.columns if c.endswith(" (ours)")]
+        d = d.rename(columns={c: c.replace(" (ours)", " (default)") for c in ours})
+        b = b[keys + ours].rename(columns={c: c.replace(" (ours)", " (best fit)") for c in ours})
+        table = d.merge(b, on=keys, how="outer")
+        order = keys + [
+            c
+            for base in (c.removesuffix(" (paper)") for c in d.columns if c.endswith(" (paper)"))
+            for c in (f"{base} (paper)", f"{base} (default)", f"{base} (best fit)")
+            if c in table.columns
+        ]
+        out += [f"### {title}: paper / default / best fit", "", _md_table(table[order]), ""]
+    return "\n".join(out)
