@@ -39,7 +39,7 @@ PIP_COMPILE := CUSTOM_COMPILE_COMMAND="make lock" $(LOCK_BIN)/pip-compile \
 	--generate-hashes --extra test --all-build-deps --allow-unsafe --strip-extras \
 	--no-emit-index-url --no-emit-find-links --quiet
 
-.PHONY: all venv test test-fast lint lock lock-tools reference reproduce-check mutation mutation-ci mutation-group clean
+.PHONY: all venv browser test test-fast lint lock lock-tools reference reproduce-check mutation mutation-ci mutation-group clean
 
 all: $(INSTALLED)
 	$(BIN)/snakemake -c$(CORES)
@@ -71,10 +71,17 @@ define run_pytest
 	  exit $$rc; }
 endef
 
-test: lint
+test: lint browser
 	$(call run_pytest,tests/)
 	$(MAKE) mutation-ci
 	$(MAKE) reproduce-check
+
+# The browser test of the forensic page (tests/test_forensics_pipeline.py) needs headless
+# Chromium: Debian's package, installed when absent (as root, or through sudo).
+browser:
+	@command -v chromium >/dev/null || command -v chromium-browser >/dev/null || \
+	  { if [ "$$(id -u)" = 0 ]; then apt-get install -y --no-install-recommends chromium; \
+	    else sudo apt-get install -y --no-install-recommends chromium; fi; }
 
 # Mutation testing ([tool.mutmut] in pyproject.toml lists every core module; a bare `mutmut run` runs
 # them all against the whole fast suite, hours on 2 cores). The targets run groups of modules, each

@@ -93,3 +93,60 @@ def test_the_best_fit_profile_runs_through_the_pipeline_and_the_cli(forensics):
 def test_a_second_run_does_nothing(forensics):
     r = snakemake(["-n", "-c2", "forensics", "--configfile", TEST_CONFIG], cwd=forensics)
     assert "Nothing to be done" in r.stdout + r.stderr
+
+
+CHECK = """<script>
+window.addEventListener("load", () => {
+  const imgs = [...document.querySelectorAll("figure img")].map(i => i.complete && i.naturalWidth > 0 ? 1 : 0);
+  const caps = [...document.querySelectorAll("figure")].map(
+    f => f.querySelector("figcaption")?.textContent.trim() ? 1 : 0);
+  const rows = [...document.querySelectorAll("table")].map(t => t.tBodies[0] ? t.tBodies[0].rows.length : 0);
+  const tcaps = [...document.querySelectorAll("table")].map(t => t.caption && t.caption.textContent.trim() ? 1 : 0);
+  document.body.setAttribute("data-check", JSON.stringify({imgs, caps, rows, tcaps}));
+});
+</script>"""
+
+
+def _chromium() -> str:
+    import shutil
+
+    exe = shutil.which("chromium") or shutil.which("chromium-browser")
+    assert exe, "headless Chromium is required for this test: `make test` installs Debian's chromium when absent"
+    return exe
+
+
+def test_the_forensic_page_renders_every_figure_and_table_in_a_real_browser(forensics, tmp_path):
+    page = (forensics / "paper_figures/forensics.html").read_text()
+    assert "<script" not in page and "http" not in page  # self-contained, nothing to fetch
+    probe = tmp_path / "probe.html"
+    probe.write_text(page.replace("</body>", CHECK + "</body>"))
+    r = subprocess.run(
+        [
+            _chromium(),
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--enable-logging=stderr",
+            "--v=0",
+            "--dump-dom",
+            probe.as_uri(),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
+    assert r.returncode == 0, r.stderr[-2000:]
+    import html as _html
+    import re
+
+    m = re.search(r'data-check="([^"]*)"', r.stdout)
+    assert m, "the page never finished loading: " + r.stdout[:500]
+    check = json.loads(_html.unescape(m.group(1)))
+    assert check["imgs"] == [1, 1] and check["caps"] == [1, 1], check  # tornado and verdict matrix
+    assert len(check["rows"]) == 3 and all(check["tcaps"]), check  # hypotheses, verdict changes, certificate
+    hyp = pd.read_csv(forensics / "results/forensics/hypotheses.csv", keep_default_na=False)
+    bounds = pd.read_csv(forensics / "results/forensics/time_optimal_bounds.csv", keep_default_na=False)
+    assert check["rows"][0] == len(hyp) and check["rows"][2] == len(bounds), check
+    console = [line for line in r.stderr.splitlines() if ":CONSOLE" in line]
+    assert not console, console

@@ -160,3 +160,46 @@ def test_an_unknown_run_kind_is_named(tmp_path):
 
     with pytest.raises(ValueError, match="unknown run kind 'sweep'"):
         run_case("sweep", {}, {}, tmp_path / "t.csv", tmp_path / "t.json")
+
+
+def test_flips_lists_only_recomputed_verdicts_that_differ_from_the_default():
+    from hybridbalance.forensics.search import flips
+
+    s = [
+        summary("default", "default", "default", 1.0, 1.0, ["partly", "reproduced", NOT_RECOMPUTED]),
+        summary("a--1", "a", "1", 0.8, 0.9, ["reproduced", "reproduced", NOT_RECOMPUTED]),
+        summary("b--x", "b", "x", 0.9, 1.1, [NOT_RECOMPUTED, "not reproduced", "partly"]),
+    ]
+    _, claims = collect(s)
+    f = flips(claims)
+    assert [tuple(r) for r in f[["claim_id", "hypothesis", "default_verdict", "verdict"]].itertuples(index=False)] == [
+        (1, "a--1", "partly", "reproduced"),
+        (2, "b--x", "reproduced", "not reproduced"),
+    ]
+
+
+def test_the_report_names_the_best_fit_the_flips_and_the_claims_never_reproduced(tmp_path):
+    from hybridbalance.forensics.search import report_text
+
+    s = [
+        summary("default", "default", "default", 1.0, 1.0, ["partly", "reproduced", "not reproduced"]),
+        summary("a--1", "a", "1", 0.8, 0.9, ["reproduced", "reproduced", "not reproduced"]),
+    ]
+    hyp, claims = collect(s)
+    paper = REPO / "config" / "paper"
+    for h in ("default", "a--1"):  # Table 6 as the paper prints it, ours with one value changed
+        (tmp_path / h / "tables").mkdir(parents=True)
+        t6 = pd.read_csv(paper / "table6_smc.csv", dtype=str, keep_default_na=False)
+        if h == "a--1":
+            t6.loc[0, "settling_time_s"] = "9.9"
+        t6.to_csv(tmp_path / h / "tables" / "table6_smc.csv", index=False)
+    text = report_text(hyp, claims, best_fit(hyp), tmp_path, paper)
+    assert "Best fit: `a--1`" in text and "in total 0.8000 against the default's 1.0000" in text
+    assert "- Claim 1: partly under the default; a = 1: reproduced." in text
+    assert "- Claim 2: reproduced under the default and under every searched hypothesis." in text
+    assert "Claims no searched assumption reproduces: 3." in text
+    assert "### Table 6: paper / default / best fit" in text
+    assert "| settling_time_s (paper) | settling_time_s (default) | settling_time_s (best fit) |" in text
+    assert "| 15 | 15 | 15 | 15 | 9.3483 | 9.3483 | 9.9 | 0.4477 | 0.4477 | 0.4477 |" in text
+    hyp, claims = collect(s[:1] + [summary("a--1", "a", "1", 1.2, 0.9, ["partly"] * 3)])
+    assert "No searched hypothesis is closer" in report_text(hyp, claims, best_fit(hyp), tmp_path, paper)

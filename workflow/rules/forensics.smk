@@ -119,6 +119,7 @@ checkpoint forensic_one_factor:
 rule forensic_search:
     input:
         summaries=lambda w: forensic_summaries(1) + forensic_summaries(2),
+        bounds="results/forensics/time_optimal_bounds.csv",
         paper=PAPER_TABLES,
         code=code("forensic_search", controllers=[], plants=[]),
     output:
@@ -128,6 +129,7 @@ rule forensic_search:
         tornado=figure("fig_forensics_tornado"),
         matrix=figure("fig_forensics_verdicts"),
         report="paper_figures/forensics.md",
+        page="paper_figures/forensics.html",
     log:
         "logs/forensic_search/forensic_search.log",
     conda:

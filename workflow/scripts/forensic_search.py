@@ -2,12 +2,12 @@ import sys
 
 sys.stderr = open(snakemake.log[0], "w")
 
-"""The search's outputs: hypotheses.csv, claim_sensitivity.csv, the figures and the best-fit profile."""
+"""The search's outputs: hypotheses.csv, claim_sensitivity.csv, the figures, the reports, the best-fit profile."""
 from hybridbalance.forensics.search import write_search
 
-o = snakemake.output
+i, o = snakemake.input, snakemake.output
 write_search(
-    snakemake.input.summaries,
+    i.summaries,
     o.hypotheses,
     o.claims,
     o.paper_fit,
@@ -15,4 +15,6 @@ write_search(
     o.matrix,
     o.report,
     snakemake.params.paper_dir,
+    o.page,
+    i.bounds,
 )

@@ -36,6 +36,7 @@ __all__ = [
     "write_search",
     "flips",
     "report_text",
+    "report_html",
 ]
 
 # The groups of runs a hypothesis recomputes, and the tables each group's runs make
@@ -276,6 +277,8 @@ def write_search(
     matrix: Sequence[str | Path],
     report: str | Path,
     paper_dir: str | Path,
+    page: str | Path,
+    bounds: str | Path | None = None,
 ) -> None:
     """Every output of the search from the per-hypothesis summaries."""
     from hybridbalance.figures.forensics import plot_tornado, plot_verdict_matrix
@@ -292,6 +295,11 @@ def write_search(
     plot_tornado(hyp, *tornado)
     plot_verdict_matrix(claims, *matrix)
     Path(report).write_text(report_text(hyp, claims, best, Path(summary_files[0]).parents[1], Path(paper_dir)))
+    figures = [
+        (tornado[1], "Distance to the paper per family, one factor at a time; the line is our default."),
+        (matrix[1], "Verdict of every claim under every hypothesis."),
+    ]
+    Path(page).write_text(report_html(hyp, claims, best, figures, bounds))
 
 
 def flips(claims: pd.DataFrame) -> pd.DataFrame:
@@ -377,3 +385,46 @@ def report_text(hyp: pd.DataFrame, claims: pd.DataFrame, best: pd.Series, h_root
         ]
         out += [f"### {title}: paper / default / best fit", "", _md_table(table[order]), ""]
     return "\n".join(out)
+
+
+def report_html(
+    hyp: pd.DataFrame,
+    claims: pd.DataFrame,
+    best: pd.Series,
+    figures: Sequence[tuple[str | Path, str]],
+    bounds_csv: str | Path | None = None,
+) -> str:
+    """``forensics.html``: one self-contained page (figures embedded as PNG, no script, no link)
+    with the search's figures and tables, each with its caption."""
+    import base64
+    import html
+
+    def table(df: pd.DataFrame, caption: str) -> str:
+        body = df.to_html(index=False, border=0, escape=True, na_rep="-")
+        return body.replace("<thead>", f"<caption>{html.escape(caption)}</caption>\n<thead>", 1)
+
+    default = hyp[hyp["hypothesis"] == DEFAULT_LEVEL].iloc[0]
+    parts = [
+        "<!DOCTYPE html>",
+        '<html lang="en"><head><meta charset="utf-8"><title>Forensic reproduction</title>',
+        "<style>body{font-family:sans-serif;max-width:70em;margin:auto}table{border-collapse:collapse;"
+        "font-size:80%;margin:1em 0}td,th{border:1px solid #ccc;padding:2px 5px}caption{font-weight:bold;"
+        "text-align:left}figure img{max-width:100%}</style></head><body>",
+        "<h1>Forensic reproduction: what the search found</h1>",
+        f"<p>Best fit: <code>{html.escape(str(best['hypothesis']))}</code>, distance in total "
+        f"{float(best['distance_total']):.4f} (default {float(default['distance_total']):.4f}).</p>",
+    ]
+    for png, caption in figures:
+        data = base64.b64encode(Path(png).read_bytes()).decode()
+        parts.append(
+            f'<figure><img alt="{html.escape(caption)}" src="data:image/png;base64,{data}">'
+            f"<figcaption>{html.escape(caption)}</figcaption></figure>"
+        )
+    parts.append(table(hyp, "Every hypothesis: its overrides, distance to the paper per table and in total, claims."))
+    f = flips(claims)
+    parts.append(table(f, "Claim verdicts that differ from the default's, by hypothesis."))
+    if bounds_csv is not None and Path(bounds_csv).is_file():
+        b = pd.read_csv(bounds_csv, keep_default_na=False)
+        parts.append(table(b, "Physical-limit certificate: least time to first enter the band and to arrive at rest."))
+    parts.append("</body></html>")
+    return "\n".join(parts) + "\n"
