@@ -30,6 +30,9 @@ from typing import Literal
 
 import pandas as pd
 
+from hybridbalance.metrics import NOT_SETTLED
+from hybridbalance.reference import finite_float
+
 __all__ = ["PENALTY", "Column", "TableSpec", "TABLES", "cell_distance", "table_distance", "distances"]
 
 PENALTY = math.log(10.0)
@@ -135,18 +138,9 @@ TABLES: tuple[TableSpec, ...] = (
     ),
 )
 
-NOT_SETTLED = "not settled"
 FAILED = "failed"
 NOT_COMPUTED = "not computed"
 """A table distance without our table (the search did not rebuild it)."""
-
-
-def _number(text: str) -> float | None:
-    try:
-        v = float(text)
-    except ValueError:
-        return None
-    return v if math.isfinite(v) else None
 
 
 def _state(text, blank: str) -> float | str | None:
@@ -154,7 +148,7 @@ def _state(text, blank: str) -> float | str | None:
     if text is None or (isinstance(text, float) and math.isnan(text)) or str(text).strip() == "":
         return None if blank == "missing" else NOT_SETTLED
     s = str(text).strip()
-    v = _number(s)
+    v = finite_float(s)
     if v is not None:
         return v
     if s.startswith(">") or s == NOT_SETTLED:
@@ -185,7 +179,7 @@ def cell_distance(ours, paper, kind: Kind, eps: float, scale: float) -> float:
 
 
 def _key(v) -> str:
-    n = _number(str(v))
+    n = finite_float(str(v))
     return f"{n:.6g}" if n is not None else str(v).strip()
 
 

@@ -58,7 +58,7 @@ def load_families(path: str | Path, base: Mapping[str, Any] | None = None) -> tu
     settings defaults when None)."""
     import yaml
 
-    from hybridbalance.config import merge_mappings, reject_non_finite, validate_config
+    from hybridbalance.config import merge_mappings, validate_config
     from hybridbalance.settings import Settings
 
     path = Path(path)
@@ -88,7 +88,6 @@ def load_families(path: str | Path, base: Mapping[str, Any] | None = None) -> tu
                 raise ConfigError(f"{lw}: '{DEFAULT_LEVEL}' is the base config itself; do not list it")
             if not isinstance(overrides, Mapping) or not overrides:
                 raise ConfigError(f"{lw}: expected a non-empty mapping of config overrides")
-            reject_non_finite(overrides, lw)
             merged = merge_mappings(base, overrides)
             validate_config(merged, where=lw, required=False)
             Settings.from_mapping(merged, lw)
