@@ -93,7 +93,8 @@ def sliding_surface(A: np.ndarray, B: np.ndarray, poles) -> np.ndarray:
     """Surface vector ``c`` (4,) of ``s = c^T x`` whose sliding motion has the given poles.
 
     Places the eigenvalues of ``A11 - A12 K1`` (regular form, :func:`regular_form`) and
-    returns ``c^T = [K1, 1] T``, normalised so the ``thetadot`` coefficient is 1.
+    returns ``c^T = [K1, 1] T``, normalised so the coefficient of ``z2 = thetadot`` in
+    regular-form coordinates is 1 (in ``x`` the ``thetadot`` coefficient is ``1 - K1[2] b3/b4``).
     """
     poles = np.asarray(poles, float)
     if poles.shape != (3,) or np.any(poles >= 0) or len(set(poles.tolist())) != 3:
@@ -114,11 +115,9 @@ class SMCController:
     name: str = "smc"
 
     def __post_init__(self) -> None:
-        s = self.settings
-        if not (s.switching_gain >= 0 and s.boundary_layer > 0 and s.proportional_gain >= 0):
-            raise ValueError("switching_gain >= 0, boundary_layer > 0, proportional_gain >= 0 required")
+        # the gains are checked by SMCSettings (frozen, validated on construction)
         self.A, self.B = linearise(self.params, self.options)
-        self.c = sliding_surface(self.A, self.B, s.surface_poles)
+        self.c = sliding_surface(self.A, self.B, self.settings.surface_poles)
         self._c = self.c.tolist()
         self.cB = float(self.c @ self.B.ravel())
         self.reset()
