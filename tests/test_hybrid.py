@@ -106,6 +106,9 @@ def test_outer_not_called_inside_band_and_switch_counting():
     assert [c[1][1] for c in outer.calls] == [0.30, 0.20, 0.12, -0.11]
     assert all(abs(c[1][1]) >= 0.100 for c in outer.calls)
     assert [c[1][1] for c in inner.calls] == [0.099, 0.05, -0.02, 0.08, 0.0]
+    # each law sees the sample time of its calls (the NMPC's warm start depends on it)
+    assert [c[0] for c in outer.calls] == [0.01 * k for k in (0, 1, 5, 6)]
+    assert [c[0] for c in inner.calls] == [0.01 * k for k in (2, 3, 4, 7, 8)]
     st = hybrid.statistics()
     assert st["switches"] == 3
     assert st["nmpc_steps"] == 4 and st["lqr_steps"] == 5
@@ -209,3 +212,98 @@ def test_build_reads_config_and_defers_nmpc():
     assert rec.statistics["controller_theta_sw"] == pytest.approx(0.212 - 0.110 * 1.1)
     with pytest.raises(ConfigError, match="theta_sw_typo"):
         make_controller("hybrid", {"hybrid": {"theta_sw_typo": 0.1}}, p)
+
+
+def test_the_mode_names_the_active_law_whatever_the_sub_controller_reports():
+    inner, outer = Recording("inner-law", u=1.0), Recording("outer-law", u=2.0)
+    hybrid = HybridController(inner, outer, HybridSettings(theta_sw=0.1))
+    assert hybrid.name == "hybrid"
+    assert hybrid.make_step(0.0, state(0.3))[1].mode == "nmpc"
+    assert hybrid.make_step(0.01, state(0.0))[1].mode == "lqr"
+
+
+def test_explicit_threshold_overrides_the_settings_and_must_be_positive():
+    inner, outer = Recording("lqr", u=1.0), Recording("nmpc", u=2.0)
+    hybrid = HybridController(inner, outer, HybridSettings(theta_sw=0.1), theta_sw=0.2)
+    assert hybrid.theta_sw == 0.2
+    assert hybrid.make_step(0.0, state(0.15))[1].mode == "lqr"  # NMPC at 0.1, not at 0.2
+    assert hybrid.make_step(0.0, state(0.2))[1].mode == "nmpc"
+    for bad in (0.0, -0.1):
+        with pytest.raises(ValueError, match="theta_sw must be positive"):
+            HybridController(inner, outer, HybridSettings(), theta_sw=bad)
+
+
+def test_hysteresis_returns_to_nmpc_exactly_at_theta_sw_plus_h():
+    # 0.125 + 0.125 = 0.25 exactly in binary floating point, so the boundary is sharp
+    hybrid, _, _ = make(theta_sw=0.125, hysteresis=0.125)
+    modes = [hybrid.make_step(0.0, state(th))[1].mode for th in (0.0, math.nextafter(0.25, 0.0), 0.25)]
+    assert modes == ["lqr", "lqr", "nmpc"]
+
+
+def test_a_callable_controller_object_is_the_controller_not_a_factory():
+    """Only a callable without ``make_step`` is a factory; a controller that happens to be
+    callable is used as it is (and never called)."""
+
+    class CallableController(Recording):
+        def __call__(self):
+            raise AssertionError("a controller object must not be called as a factory")
+
+    outer = CallableController("nmpc", u=2.0)
+    hybrid = HybridController(Recording("lqr"), outer, HybridSettings())
+    assert hybrid.nmpc_built and hybrid.nmpc is outer
+    assert hybrid.make_step(0.0, state(0.4))[0] == 2.0 and len(outer.calls) == 1
+
+
+def test_u_max_must_agree_to_rounding():
+    with pytest.raises(ValueError, match="u_max"):
+        HybridController(Recording("lqr", u_max=80.0), Recording("nmpc", u_max=80.5))
+    HybridController(Recording("lqr", u_max=80.0), Recording("nmpc", u_max=80.0))
+
+
+class Counting(Recording):
+    """A sub-controller whose statistics hold a counter named like the hybrid's own."""
+
+    def __init__(self, name, own):
+        super().__init__(name)
+        self.own = own
+
+    def statistics(self):
+        return {f"{self.name}_steps": 99, "solves": len(self.calls), **self.own}
+
+
+def test_statistics_are_the_hybrids_counters_plus_the_prefixed_sub_statistics():
+    inner = Counting("lqr", {"lqr_extra": 1})
+    outer = Counting("nmpc", {"status_ok": 2})
+    hybrid = HybridController(inner, outer, HybridSettings(theta_sw=0.1))
+    for k, th in enumerate([0.3, 0.05, 0.02]):
+        hybrid.make_step(0.01 * k, state(th))
+    st = hybrid.statistics()
+    assert st == {
+        "theta_sw": 0.1,
+        "switches": 1,
+        "nmpc_steps": 1,  # the hybrid's own counters win over the subs' same-named ones (99)
+        "lqr_steps": 2,
+        "lqr_solves": 2,
+        "lqr_extra": 1,  # already prefixed: kept as it is
+        "nmpc_solves": 1,
+        "nmpc_status_ok": 2,
+    }
+
+
+def test_build_passes_the_model_and_settings_to_both_laws():
+    """The factory's LQR and (lazily built) NMPC use the given parameters, model options and
+    config sections: the LQR gain is that of the given model, the NMPC is the one
+    ``nmpc.build`` makes from the same arguments."""
+    from hybridbalance.config import as_settings
+    from hybridbalance.controllers import make_controller
+    from hybridbalance.controllers.lqr import lqr_gain
+    from hybridbalance.model import ModelOptions
+
+    p = Parameters(m_h=60.0)
+    reaction = ModelOptions(body_reaction_torque=True)
+    cfg = {"nmpc": {"horizon": 4}, "simulation": {"u_max": 60.0, "sample_time": 0.025}}
+    hybrid = make_controller("hybrid", cfg, p, reaction)
+    np.testing.assert_array_equal(hybrid.lqr.K, lqr_gain(p, as_settings(cfg).lqr, reaction))
+    nmpc = hybrid.nmpc
+    assert (nmpc.params, nmpc.options, nmpc.settings) == (p, reaction, as_settings(cfg).nmpc)
+    assert (nmpc.u_max, nmpc.sample_time) == (60.0, 0.025)

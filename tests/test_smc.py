@@ -47,11 +47,22 @@ def test_sliding_motion_has_the_designed_poles(poles, options):
     assert np.allclose(c @ A_eq, 0.0, atol=1e-9)
 
 
-@pytest.mark.parametrize("poles", [(-1.0, -1.0, -2.0), (1.0, -2.0, -3.0), (-1.0, -2.0)])
+@pytest.mark.parametrize(
+    "poles", [(-1.0, -1.0, -2.0), (1.0, -2.0, -3.0), (0.0, -1.0, -2.0), (-1.0, 0.5, -2.0), (-1.0, -2.0)]
+)
 def test_invalid_poles_rejected(poles):
     A, B = linearise(P)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="surface_poles must be three distinct negative"):
         sliding_surface(A, B, poles)
+
+
+@pytest.mark.parametrize("B", [[1.0, 0.0, 1.0, 1.0], [0.5, 0.0, 1.0, 1.0], [0.0, 0.5, 1.0, 1.0], [0.0, 0.0, 1.0, 0.0]])
+def test_regular_form_needs_the_input_on_the_rates_only(B):
+    """B = [0, 0, b3, b4] with b4 != 0: an input entering a position row, or none entering
+    thetadot, has no regular form of this shape."""
+    A, _ = linearise(P)
+    with pytest.raises(ValueError, match=r"expected B = \[0, 0, b3, b4\]"):
+        regular_form(A, np.array(B))
 
 
 @pytest.mark.parametrize("options", OPTIONS, ids=["paper", "reaction"])
@@ -70,6 +81,16 @@ def test_reaching_law_holds_on_the_nonlinear_model(options):
         assert s == pytest.approx(float(c @ x), rel=1e-12, abs=1e-12)
         sdot = float(c @ dynamics(x, u, P, 0.0, options))
         target = -st.switching_gain * max(-1.0, min(1.0, s / st.boundary_layer)) - st.proportional_gain * s
+        assert sdot == pytest.approx(target, rel=1e-9, abs=1e-9)
+    # inside the boundary layer (|s| < phi, where sat(s/phi) = s/phi): move random states onto
+    # s = fraction * phi along thetadot
+    for frac in (-0.9, -0.3, 0.0, 0.4, 0.8):
+        x = rng.uniform([-1, -0.6, -2, -2], [1, 0.6, 2, 2])
+        x[3] += (frac * st.boundary_layer - float(c @ x)) / c[3]
+        u, s, guard = smc.control_law(x)
+        assert abs(s) < st.boundary_layer and not guard
+        sdot = float(c @ dynamics(x, u, P, 0.0, options))
+        target = -(st.switching_gain / st.boundary_layer + st.proportional_gain) * s
         assert sdot == pytest.approx(target, rel=1e-9, abs=1e-9)
 
 
@@ -97,6 +118,77 @@ def test_input_gain_singularity_matches_closed_form():
 
     assert cg(theta_star - 1e-3) * cg(theta_star + 1e-3) < 0
     assert abs(cg(theta_star)) < 1e-12
+
+
+def test_gain_guard_acts_only_below_the_threshold():
+    """The guard replaces c^T g by c^T B when |c^T g| falls *below* gain_guard |c^T B|: at a
+    threshold set equal to |c^T g(theta)| the model's gain is still used."""
+    from hybridbalance.model import accelerations
+
+    x = [0.0, math.radians(30.0), 0.0, 0.0]
+    ref = SMCController(P, 80.0)
+    a0 = accelerations(x[1], 0.0, 0.0, 0.0, P)
+    a1 = accelerations(x[1], 0.0, 1.0, 0.0, P)
+    cg = ref.c[2] * (a1[0] - a0[0]) + ref.c[3] * (a1[1] - a0[1])
+    ratio = abs(cg) / abs(ref.cB)
+    assert ratio * abs(ref.cB) == abs(cg)  # the threshold is met exactly in floating point
+    at = SMCController(P, 80.0, SMCSettings(gain_guard=ratio))
+    above = SMCController(P, 80.0, SMCSettings(gain_guard=math.nextafter(ratio, 1.0)))
+    assert not at.control_law(x)[2] and above.control_law(x)[2]
+    # the guarded law divides by c^T B instead of c^T g
+    u_at, u_above = at.control_law(x)[0], above.control_law(x)[0]
+    assert u_above == pytest.approx(u_at * cg / ref.cB, rel=1e-12)
+
+
+def test_step_counters_info_and_statistics():
+    """Counters of a run, each against the law's own outputs at hand-picked states: upright
+    (s = 0, in the layer), exactly on the layer's edge s = phi (outside: |s| < phi is the
+    layer), saturating, and in the guarded region (40 deg)."""
+    import time
+
+    smc = SMCController(P, 80.0)
+    phi = smc.settings.boundary_layer
+    edge = phi / smc.c[3]  # s = c[3] * edge: step to the float where the product is phi exactly
+    while smc.c[3] * edge != phi:
+        edge = math.nextafter(edge, math.inf if smc.c[3] * edge < phi else -math.inf)
+    states = [
+        [0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, edge],
+        [0.0, math.radians(20.0), 0.0, 0.0],
+        [0.0, math.radians(40.0), 0.0, 0.0],
+    ]
+    laws = [smc.control_law(x) for x in states]
+    assert [abs(s) < phi for _, s, _ in laws] == [True, False, False, False]
+    assert laws[1][1] == phi
+    saturated = [abs(u) > 80.0 for u, _, _ in laws]
+    guarded = [g for _, _, g in laws]
+    assert saturated[2] and not saturated[0] and guarded == [False, False, False, True]
+    for k, x in enumerate(states):
+        t0 = time.perf_counter()
+        u, info = smc.make_step(0.02 * k, np.array(x))
+        elapsed = time.perf_counter() - t0
+        assert u == max(-80.0, min(80.0, laws[k][0]))
+        assert info.mode == "smc" and info.extra == {"s": laws[k][1]}
+        assert 0.0 < info.solve_time <= elapsed  # the law's own wall time, within the call's
+    assert smc.statistics() == {
+        "smc_steps": 4,
+        "saturated_steps": sum(saturated),
+        "boundary_layer_steps": 1,
+        "gain_guard_steps": 1,
+    }
+    smc.reset()
+    assert set(smc.statistics().values()) == {0}
+
+
+def test_factory_uses_the_given_model_options():
+    from hybridbalance.controllers import make_controller
+
+    reaction = ModelOptions(body_reaction_torque=True)
+    smc = make_controller("smc", {}, P, reaction)
+    assert smc.options == reaction
+    expected = sliding_surface(*linearise(P, reaction), SMCSettings().surface_poles)
+    assert not np.allclose(expected, sliding_surface(*linearise(P), SMCSettings().surface_poles))
+    np.testing.assert_allclose(smc.c, expected, rtol=1e-12)
 
 
 def _recover(theta0_deg, u_max, settings=None, duration=10.0):
