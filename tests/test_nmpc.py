@@ -277,3 +277,107 @@ def test_jit_build_writes_nothing_into_the_working_directory(tmp_path, monkeypat
     del c
     nmpc._CACHE.clear()  # unloads the solver, which removes its files
     assert list(scratch.iterdir()) == [] and list(work.iterdir()) == []
+
+
+# ---------------------------------------------------------------- configuration reaches the solver
+@pytest.mark.parametrize(
+    "kw",
+    [
+        dict(solver="ipopt"),
+        dict(solver="sqpmethod"),
+        dict(solver="rti"),
+        dict(solver="sqpmethod", qpsol="osqp"),
+    ],
+    ids=["ipopt", "sqp-qrqp", "rti", "sqp-osqp"],
+)
+def test_building_and_solving_prints_nothing(kw, capfd):
+    """A pipeline job solves hundreds of NLPs: no banner, iteration log, status or timing line.
+    (qpOASES is not here: CasADi's build prints its licence banner at every QP solver
+    construction whatever ``printLevel`` says.)"""
+    c = NMPCController(P, UMAX, DT, replace(FAST, horizon=6, **kw))
+    u, info = c.make_step(0.0, x0(10))
+    c.make_step(DT, x0(9))
+    out, err = capfd.readouterr()
+    assert not info.fallback and u > 0
+    assert (out, err) == ("", "")
+
+
+def test_ipopt_iteration_limit_and_tolerance_reach_the_solver():
+    x = x0(30)
+    limited = NMPCController(P, UMAX, DT, replace(FAST, solver="ipopt", max_iter=2))
+    _, info = limited.make_step(0.0, x)
+    assert info.fallback and info.status == "Maximum_Iterations_Exceeded" and info.iterations == 2
+    loose = NMPCController(P, UMAX, DT, replace(FAST, solver="ipopt", tol=1e-1))
+    tight = NMPCController(P, UMAX, DT, replace(FAST, solver="ipopt", tol=1e-10))
+    assert loose.make_step(0.0, x)[1].iterations < tight.make_step(0.0, x)[1].iterations
+
+
+def test_sqp_tolerance_reaches_the_solver():
+    x = x0(30)
+    loose = NMPCController(P, UMAX, DT, replace(FAST, tol=1e-1))
+    tight = NMPCController(P, UMAX, DT, replace(FAST, tol=1e-10))
+    assert loose.make_step(0.0, x)[1].iterations < tight.make_step(0.0, x)[1].iterations
+
+
+def test_terminal_weight_adds_w_t_times_the_stage_cost_of_x_n():
+    N, wT = 4, 2.5
+    c = NMPCController(P, UMAX, DT, replace(FAST, horizon=N, terminal_weight=wT))
+    pr = c.problem
+    fg = pr.solver.get_function("nlp_fg")
+    w = np.random.default_rng(2).normal(size=pr.nw)
+    X = np.array([w[idx] for idx in pr.x_index])
+    U = w[pr.u_index]
+    Q, R = np.array(c.settings.Q), c.settings.R
+    expected = sum(float(Q @ X[i] ** 2) + R * U[i] ** 2 for i in range(N)) + wT * float(Q @ X[N] ** 2)
+    assert float(fg(w, np.zeros(4))[0]) == pytest.approx(expected, rel=1e-12)
+
+
+def test_the_prediction_model_has_the_given_model_options():
+    """With the body reaction torque the plan obeys that model's Hermite-Simpson step, solved
+    independently of CasADi, and not the paper model's (through the factory as well)."""
+    from hybridbalance.controllers import make_controller
+    from hybridbalance.model import ModelOptions
+
+    reaction = ModelOptions(body_reaction_torque=True)
+    cfg = {"nmpc": {"horizon": 6}, "simulation": {"u_max": UMAX, "sample_time": DT}}
+    c = make_controller("nmpc", cfg, P, reaction)
+    assert c.options == reaction
+    np.testing.assert_array_equal(c.K, lqr_gain(P, c.settings.fallback_lqr, reaction))
+    c.make_step(0.0, x0(20))
+    X, U = c.predicted_plan()
+    f = lambda x, uu: dynamics(x, uu, P, 0.0, reaction)  # noqa: E731
+    f_paper = lambda x, uu: dynamics(x, uu, P)  # noqa: E731
+    for k in range(6):
+        assert np.allclose(hermite_simpson_step(f, X[k], U[k], U[k + 1], DT), X[k + 1], atol=1e-7)
+    assert not np.allclose(hermite_simpson_step(f_paper, X[0], U[0], U[1], DT), X[1], atol=1e-5)
+
+
+def test_statistics_summarise_the_steps_solve_times():
+    c = NMPCController(P, UMAX, DT, replace(FAST, horizon=6))
+    empty = c.statistics()
+    assert {k: empty[k] for k in empty if k.startswith("solve_time")} == dict.fromkeys(
+        ["solve_time_median_s", "solve_time_p99_s", "solve_time_max_s", "solve_time_mean_s", "solve_time_total_s"], 0.0
+    )
+    infos = [c.make_step(k * DT, x0(10 - k))[1] for k in range(3)]
+    times = np.array([i.solve_time for i in infos])
+    st = c.statistics()
+    assert st == {
+        "solve_count": 3,
+        "failures": 0,
+        "fallbacks": 0,
+        "fallback_plan": 0,
+        "fallback_lqr": 0,
+        "cold_starts": 1,
+        "exceptions": 0,
+        "iterations_total": sum(i.iterations for i in infos),
+        "solver": "sqpmethod",
+        "horizon": 6,
+        "solve_time_median_s": float(np.median(times)),
+        "solve_time_p99_s": float(np.percentile(times, 99)),
+        "solve_time_max_s": float(times.max()),
+        "solve_time_mean_s": float(times.mean()),
+        "solve_time_total_s": float(times.sum()),
+        "statuses": {"Solve_Succeeded": 3},
+    }
+    # three different wall times (ns clock, ms solves), so p99 lies strictly between median and max
+    assert len(set(times.tolist())) == 3
