@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from hybridbalance.controllers.base import StepInfo
@@ -126,3 +127,71 @@ def test_recovery_means_staying_in_the_band_whatever_the_settling_rule():
     assert is_recovered(rec, math.radians(20.0), MetricSettings(absolute_band_deg=6.0))
     failed = RunRecord(t, x, np.zeros(5), ["lqr"] * 5, np.zeros(5), "failed")
     assert not is_recovered(failed, math.radians(20.0), MetricSettings(absolute_band_deg=6.0))
+
+
+def _record(n=4, outcome="completed", **kw):
+    t = np.arange(n) * 0.5
+    x = np.zeros((n, 4))
+    x[:, 1] = np.linspace(0.2, 0.0, n)
+    return RunRecord(t, x, np.zeros(n), ["lqr"] * n, np.zeros(n), outcome, **kw)
+
+
+def test_save_load_keeps_every_field_and_creates_the_directories(tmp_path):
+    """Failure reason, statistics (numpy scalars and arrays as JSON values), plant diagnostics
+    and any mode string (pandas would read 'NA' as missing) come back; the CSV has exactly the
+    trajectory and diagnostic columns; the CSV's missing parent directories are made."""
+    rec = _record(
+        outcome="failed",
+        failure_reason="overturned: |theta| reached 90.0 deg at t=1.5000 s",
+        statistics={"steps": np.int64(3), "peaks": np.array([1.5, 2.0]), "solver": "qrqp"},
+        extra={"slip": np.array([0.0, 0.1, 0.2, 0.3])},
+    )
+    rec.mode[1] = "NA"
+    csv, meta = tmp_path / "a" / "b" / "r.csv", tmp_path / "a" / "b" / "r.json"
+    rec.save(csv, meta)
+    assert csv.read_text().splitlines()[0] == "t,y,theta,ydot,thetadot,u,mode,force,slip"
+    back = RunRecord.load(csv, meta)
+    assert (back.outcome, back.failure_reason) == (rec.outcome, rec.failure_reason)
+    assert back.statistics == {"steps": 3, "peaks": [1.5, 2.0], "solver": "qrqp"}
+    assert back.mode == ["lqr", "NA", "lqr", "lqr"]
+    assert list(back.extra) == ["slip"]
+    np.testing.assert_array_equal(back.extra["slip"], rec.extra["slip"])
+    np.testing.assert_array_equal(back.force, rec.force)
+
+
+def test_the_metadata_file_does_not_depend_on_dict_order(tmp_path):
+    """Statistics gathered in another order give the same bytes (sorted keys), so identical runs
+    give identical files."""
+    a = _record(statistics={"b": 1, "a": {"y": 2, "x": 3}})
+    b = _record(statistics={"a": {"x": 3, "y": 2}, "b": 1})
+    a.save(tmp_path / "a.csv", tmp_path / "a.json", meta={"z": 1, "case": "c"})
+    b.save(tmp_path / "b.csv", tmp_path / "b.json", meta={"case": "c", "z": 1})
+    assert (tmp_path / "a.json").read_bytes() == (tmp_path / "b.json").read_bytes()
+
+
+def test_statistics_that_json_cannot_hold_are_an_error_naming_the_type(tmp_path):
+    rec = _record(statistics={"bad": object()})
+    with pytest.raises(TypeError, match="not JSON serialisable: <class 'object'>"):
+        rec.save(tmp_path / "r.csv", tmp_path / "r.json")
+
+
+def test_load_without_metadata_or_force_column_takes_the_defaults(tmp_path):
+    """A trajectory alone is a completed run without statistics; a file from before the force
+    column has zero force; integral columns still load as floats."""
+    rec = _record()
+    rec.save(tmp_path / "r.csv")
+    df = pd.read_csv(tmp_path / "r.csv")
+    assert (df["u"].dtype, df["force"].dtype, df["y"].dtype) == (np.int64, np.int64, np.int64)  # written as 0
+    back = RunRecord.load(tmp_path / "r.csv")
+    assert (back.outcome, back.failure_reason, back.statistics, back.extra) == ("completed", "", {}, {})
+    for arr in (back.t, back.x, back.u, back.force):
+        assert arr.dtype == np.float64
+    df.drop(columns="force").to_csv(tmp_path / "old.csv", index=False)
+    (tmp_path / "m.json").write_text('{"outcome": "failed"}')
+    old = RunRecord.load(tmp_path / "old.csv", tmp_path / "m.json")
+    np.testing.assert_array_equal(old.force, np.zeros(4))
+    assert old.force.dtype == np.float64
+    assert (old.outcome, old.failure_reason, old.statistics) == ("failed", "", {})
+    integral = _record(extra={"count": np.array([0.0, 1.0, 2.0, 3.0])})
+    integral.save(tmp_path / "i.csv")
+    assert RunRecord.load(tmp_path / "i.csv").extra["count"].dtype == np.float64

@@ -164,3 +164,78 @@ def test_mass_fit_with_failed_factors_is_an_outcome():
     )
     fit = mass_threshold_fit(t4).iloc[0]
     assert fit["intercept_rad"] == FAILED and fit["n_points"] == 0
+
+
+def test_eq45_threshold_is_a_plus_b_rho_clipped_to_the_fitted_range():
+    """theta_sw = a + b clip(rho_m, lo, hi), by hand from the settings' own a, b and range;
+    rho_m must be positive and finite, and a line reaching 0 rad is an error, not a threshold."""
+    from hybridbalance.experiment import adaptive_threshold
+    from hybridbalance.settings import HybridSettings
+
+    s = HybridSettings()
+    a, b, (lo, hi) = s.adaptive_intercept, s.adaptive_slope, s.adaptive_rho_range
+    for rho in (0.3, lo, 0.9, 1.0, 1.1, hi, 3.0):
+        assert adaptive_threshold(rho, s) == pytest.approx(a + b * min(max(rho, lo), hi), rel=1e-15)
+    for bad in (0.0, -1.0, math.inf, math.nan):
+        with pytest.raises(ValueError, match="rho_m must be positive and finite"):
+            adaptive_threshold(bad, s)
+    # 0.22 - 0.11 * 2 is exactly 0.0 in binary floating point
+    zero = HybridSettings(adaptive_intercept=0.22, adaptive_slope=-0.11, adaptive_rho_range=(0.5, 2.0))
+    assert adaptive_threshold(1.0, zero) == pytest.approx(0.11)
+    with pytest.raises(ValueError, match="non-positive threshold 0.0 rad at rho_m = 2.0"):
+        adaptive_threshold(2.5, zero)
+    assert isinstance(adaptive_threshold(np.float64(1.0), s), float)
+
+
+def test_noisy_measurement_adds_the_seeded_noise_and_delegates():
+    """The wrapped controller sees x + sd * N(0, 1) drawn from the seed's generator (recomputed
+    here from the same SeedSequence), the same stream after reset; name, bound and statistics
+    are the wrapped controller's; sd must be 4 values >= 0."""
+    from hybridbalance.controllers.lqr import LQRController
+    from hybridbalance.experiment import NoisyMeasurement
+    from hybridbalance.model import Parameters
+
+    class Seen(LQRController):
+        def make_step(self, t, x):
+            self.seen.append(np.array(x))
+            return super().make_step(t, x)
+
+    inner = Seen(Parameters(), 60.0)
+    inner.seen = []
+    sd = np.array([0.0, 0.01, 0.5, 2.0])
+    seed = np.random.SeedSequence(7, spawn_key=(3,))
+    noisy = NoisyMeasurement(inner, sd, seed)
+    assert (noisy.name, noisy.u_max) == ("lqr", 60.0)
+    x = np.array([0.1, 0.2, 0.3, 0.4])
+    rng = np.random.default_rng(np.random.SeedSequence(7, spawn_key=(3,)))
+    expected = [x + sd * rng.standard_normal(4) for _ in range(5)]
+    us = [noisy.make_step(0.02 * k, x)[0] for k in range(5)]
+    np.testing.assert_array_equal(np.array(inner.seen), np.array(expected))
+    assert us == [max(-60.0, min(60.0, inner.control_law(m))) for m in expected]  # the law of the noisy state
+    assert noisy.statistics() == inner.statistics() == {"lqr_steps": 5}
+    noisy.reset()
+    assert inner.statistics() == {"lqr_steps": 0}
+    inner.seen = []
+    noisy.make_step(0.0, x)
+    np.testing.assert_array_equal(inner.seen[0], expected[0])
+    NoisyMeasurement(inner, [0.0, 0.0, 0.0, 0.0], seed)  # zero noise is allowed
+    for bad in ([0.1, 0.1, 0.1], [0.1, -0.01, 0.1, 0.1]):
+        with pytest.raises(ValueError, match="noise_sd must be 4 non-negative values"):
+            NoisyMeasurement(inner, bad, seed)
+
+
+def test_three_samples_are_enough_to_recover():
+    """Indices and the recovery criterion need three samples: a completed 3-sample run inside
+    the band at the end is recovered, a 2-sample one is not."""
+    from hybridbalance.experiment import is_recovered, run_indices
+
+    theta0 = math.radians(10.0)
+    t = np.array([0.0, 0.5, 1.0])
+    x = np.zeros((3, 4))
+    x[:, 1] = [theta0, 0.0, 0.0]
+    rec = RunRecord(t, x, np.zeros(3), ["lqr"] * 3, np.zeros(3), "completed")
+    assert is_recovered(rec, theta0, MetricSettings())
+    assert run_indices(rec, theta0, MetricSettings()) is not None
+    short = RunRecord(t[:2], x[:2], np.zeros(2), ["lqr"] * 2, np.zeros(2), "completed")
+    assert not is_recovered(short, theta0, MetricSettings())
+    assert run_indices(short, theta0, MetricSettings()) is None
