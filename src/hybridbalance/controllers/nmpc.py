@@ -137,14 +137,12 @@ class _Transcription:
         ubw = np.inf * np.ones(self.nw)
         lbw[self.u_index] = -u_max
         ubw[self.u_index] = u_max
-        self.solver_name = s.solver
         plugin, opts = self._plugin_and_options(s)
         # The JIT build writes its C source into the working directory and removes only the
         # copy in jit_options' directory (CasADi 3.8): building from inside that directory makes
         # them one file, removed with the solver, and leaves nothing in the checkout.
         with contextlib.chdir(opts["jit_options"]["directory"]) if s.jit else contextlib.nullcontext():
             self.solver = ca.nlpsol("nmpc", plugin, nlp, opts)
-        self.plugin = plugin
         # positional call (Function.call with a list) with the constant bounds converted
         # once: the keyword call converts every array on every solve (measured ~0.15 ms)
         self.bounds_dm = [ca.DM(lbw), ca.DM(ubw), ca.DM.zeros(self.ng), ca.DM.zeros(self.ng)]
