@@ -381,3 +381,29 @@ def test_statistics_summarise_the_steps_solve_times():
     }
     # three different wall times (ns clock, ms solves), so p99 lies strictly between median and max
     assert len(set(times.tolist())) == 3
+
+
+@pytest.mark.parametrize(
+    "solver, plugin", [("ipopt", "IpoptInterface"), ("sqpmethod", "Sqpmethod"), ("rti", "Sqpmethod")]
+)
+@pytest.mark.parametrize("expand", [True, False])
+def test_solver_and_expand_choose_the_casadi_plugin_and_graph(solver, plugin, expand):
+    c = NMPCController(P, UMAX, DT, replace(FAST, horizon=4, solver=solver, expand=expand))
+    assert c.problem.solver.class_name() == plugin
+    graph = c.problem.solver.get_function("nlp_grad").class_name()
+    assert graph == ("SXFunction" if expand else "MXFunction")
+
+
+def test_zoh_with_the_as_printed_midpoint_plans_with_eq46_as_printed():
+    from scipy.optimize import fsolve
+
+    from hybridbalance.discretisation import hermite_simpson_residual
+
+    c = NMPCController(P, UMAX, DT, replace(FAST, horizon=6, input_interpolation="zoh", midpoint="as_printed"))
+    c.make_step(0.0, x0(30))
+    X, U = c.predicted_plan()
+    f = lambda x, uu: dynamics(x, uu, P)  # noqa: E731
+    for k in range(6):
+        res = lambda xn, k=k: hermite_simpson_residual(f, X[k], U[k], U[k], xn, DT, midpoint="as_printed")  # noqa: E731
+        assert np.allclose(fsolve(res, X[k + 1], xtol=1e-13), X[k + 1], atol=1e-7)
+    assert not np.allclose(hermite_simpson_step(f, X[0], U[0], U[0], DT), X[1], atol=1e-7)
