@@ -263,3 +263,20 @@ def test_build_reads_contact_section():
 def test_settings_reject_bad_values(kwargs):
     with pytest.raises(ValueError):
         ContactSettings(**kwargs)
+
+
+def test_diagnostics_after_reset_are_those_of_the_initial_state():
+    """Before the first step: no substeps, no slip, the static normal force (m_p + 2 m_w) g and
+    no friction; the motor speed |omega_wheel - omega_body| of the initial state, by hand from
+    omega_wheel = -ydot / r (rolling) and omega_body = -thetadot."""
+    p = Parameters()
+    plant = ContactPlant(p)
+    plant.reset([0.0, 0.1, 0.5, 2.0])
+    info = plant.step_info()
+    assert info["slip_distance"] == 0.0 and info["slip_speed"] == pytest.approx(0.0, abs=1e-12)
+    assert info["normal_force"] == pytest.approx((p.m_p + 2 * p.m_w) * p.g, rel=1e-12)
+    assert info["friction_force"] == 0.0
+    st = plant.statistics()
+    assert (st["plant"], st["substeps"], st["slip_substeps"], st["slip_time_s"]) == ("contact", 0, 0, 0.0)
+    assert st["max_motor_speed"] == pytest.approx(abs(-0.5 / p.r + 2.0), rel=1e-12)
+    assert st["final_slip_distance"] == 0.0

@@ -7,7 +7,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from hybridbalance.disturbances import NoDisturbance, PulseDisturbance, StepDisturbance
-from hybridbalance.model import dynamics
+from hybridbalance.model import Parameters, dynamics
 from hybridbalance.plants.ode import ODEPlant
 
 X0 = np.array([0.0, 0.3, 0.1, -0.2])
@@ -57,3 +57,55 @@ def test_step_disturbance_changes_the_motion(params):
 def test_bad_substep_is_rejected(params):
     with pytest.raises(ValueError, match="max_substep"):
         ODEPlant(params, max_substep=0.0)
+
+
+def _plants(max_substep):
+    from hybridbalance.plants.contact import ContactPlant
+
+    p = Parameters()
+    return [ODEPlant(p, max_substep=max_substep), ContactPlant(p, max_substep=max_substep)]
+
+
+def _substeps(plant):
+    st = plant.statistics()
+    return st["rk4_substeps"] if "rk4_substeps" in st else st["substeps"]
+
+
+@pytest.mark.parametrize("index", [0, 1], ids=["ode", "contact"])
+def test_disturbance_edges_split_a_sample_only_inside_it(index):
+    """Substeps counted by hand (binary-exact times): 2^-10 s substeps, 2^-6 s samples (16 each);
+    pulse edges on sample boundaries add nothing, an edge inside a sample splits it in two parts
+    of ceil(length / max_substep) substeps each."""
+    h, dt = 2.0**-10, 2.0**-6
+    plant = _plants(h)[index]
+    plant.reset([0.0, 0.05, 0.0, 0.0])
+    on_edges = PulseDisturbance(10.0, onset=2 * dt, duration=4 * dt)
+    for _ in range(8):
+        plant.make_step(0.0, dt, on_edges)
+    assert _substeps(plant) == 8 * 16
+    plant.reset([0.0, 0.05, 0.0, 0.0])
+    inside = PulseDisturbance(10.0, onset=2 * dt + 5.5 * h, duration=dt)  # both edges 5.5 substeps into a sample
+    for _ in range(8):
+        plant.make_step(0.0, dt, inside)
+    assert _substeps(plant) == 6 * 16 + 2 * (6 + 11)
+
+
+@pytest.mark.parametrize("index", [0, 1], ids=["ode", "contact"])
+def test_reset_sets_the_clock_and_a_float_state(index):
+    plant = _plants(1e-3)[index]
+    assert plant.t == 0.0
+    plant.reset([0, 0, 0, 0])
+    assert plant.t == 0.0 and plant.state.dtype == np.float64 and plant.state.shape == (4,)
+    plant.reset(np.array([[0.0], [0.1], [0.0], [0.0]]), t0=2.5)
+    assert plant.t == 2.5 and plant.state.shape == (4,)
+    plant.make_step(0.0, 0.02, NoDisturbance())
+    assert plant.t == 2.52
+
+
+def test_make_plant_passes_the_substep_and_rejects_unknown_names():
+    from hybridbalance.plants import make_plant
+
+    plant = make_plant("ode", {"simulation": {"max_substep": 5e-4}}, Parameters())
+    assert isinstance(plant, ODEPlant) and plant.max_substep == 5e-4
+    with pytest.raises(ValueError, match="unknown plant 'mujoco'"):
+        make_plant("mujoco", {}, Parameters())
