@@ -156,13 +156,15 @@ def test_step_counters_info_and_statistics():
         [0.0, 0.0, 0.0, edge],
         [0.0, math.radians(20.0), 0.0, 0.0],
         [0.0, math.radians(40.0), 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0],  # the last step neither saturated nor guarded: counts are sums
     ]
     laws = [smc.control_law(x) for x in states]
-    assert [abs(s) < phi for _, s, _ in laws] == [True, False, False, False]
+    assert [abs(s) < phi for _, s, _ in laws] == [True, False, False, False, True]
     assert laws[1][1] == phi
     saturated = [abs(u) > 80.0 for u, _, _ in laws]
     guarded = [g for _, _, g in laws]
-    assert saturated[2] and not saturated[0] and guarded == [False, False, False, True]
+    assert saturated[2] and not saturated[0] and not saturated[4] and guarded == [False, False, False, True, False]
+    assert sum(saturated) != len(states) - sum(saturated)
     for k, x in enumerate(states):
         t0 = time.perf_counter()
         u, info = smc.make_step(0.02 * k, np.array(x))
@@ -171,9 +173,9 @@ def test_step_counters_info_and_statistics():
         assert info.mode == "smc" and info.extra == {"s": laws[k][1]}
         assert 0.0 < info.solve_time <= elapsed  # the law's own wall time, within the call's
     assert smc.statistics() == {
-        "smc_steps": 4,
+        "smc_steps": 5,
         "saturated_steps": sum(saturated),
-        "boundary_layer_steps": 1,
+        "boundary_layer_steps": 2,
         "gain_guard_steps": 1,
     }
     smc.reset()
