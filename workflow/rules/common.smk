@@ -560,8 +560,11 @@ def forensic_stage_one():
     return _plan(hypotheses(forensic_families()), "one factor")
 
 
+@functools.cache
 def forensic_stage_two():
-    """Stage two's plan, from stage one's table (after the checkpoint has run)."""
+    """Stage two's plan, from stage one's table (after the checkpoint has run). Cached like stage
+    one: every forensic job's input and params functions ask for it. Before the checkpoint has
+    run, ``checkpoints...get()`` raises, and a raising call is never cached."""
     import pandas as pd
 
     from hybridbalance.forensics.search import factorial
@@ -625,6 +628,7 @@ def forensic_hypothesis_params(wildcards):
         "overrides": canonical(dict(h.overrides)),
         "stage": p["stage"],
         "groups": p["groups"],
+        "runs": sorted(set(_prefixes(p["groups"]))),
         "cfg": subconfig(
             "parameters",
             "metrics",

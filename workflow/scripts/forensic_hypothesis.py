@@ -28,5 +28,5 @@ h = Hypothesis(p["family"], p["level"], p["overrides"])
 summary = evaluate_hypothesis(
     h, out_dir, snakemake.params.paper_dir, p["cfg"], groups.get("large_angle", ()), stage=p["stage"]
 )
-summary["runs"] = sorted({r for runs in p["groups"].values() for x in runs for r in ([x] if isinstance(x, str) else x)})
+summary["runs"] = p["runs"]
 out_dir.joinpath("summary.json").write_text(json.dumps(summary, indent=1, sort_keys=True) + "\n")
