@@ -37,3 +37,6 @@ rule forensics:
         "results/forensics/time_optimal_claims.csv",
         "results/forensics/hypotheses.csv",
         "results/forensics/claim_sensitivity.csv",
+        "results/forensics/claims.csv",
+        "paper_figures/forensics.md",
+        "paper_figures/forensics.html",

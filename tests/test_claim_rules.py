@@ -95,10 +95,9 @@ def test_claim1_row(tmp_path, repo):
         "paper_value": "trend (no values printed)",
         "our_value": "max |error| 6.05e-04 ... 0.100 rad/s^2 inside, 1.375 at 0.200 rad; growth per rad 8.27 -> 15.68",
         "verdict": "reproduced",
-        "reason": "The paper does not define the mismatch metric; ours (max |thetaddot_nl - thetaddot_lin| over a "
-        "theta/thetadot grid with the LQR input, hybridbalance.studies.linearisation) grows as range^3, so the step "
-        "to the range outside the search interval is the steepest. Only the trend is comparable: Fig. 3's values are "
-        "not printed.",
+        "reason": "The paper does not define the mismatch metric; ours is max |thetaddot_nl - thetaddot_lin| over a "
+        "theta/thetadot grid with the LQR input (hybridbalance.studies.linearisation), its growth per rad between "
+        "consecutive ranges as measured above. Only the trend is comparable: Fig. 3's values are not printed.",
     }
 
 
@@ -199,11 +198,11 @@ def _table2(s015, e015, s030, e030):
         (_table2("not settled", 2.9, "not settled", 3.0), "reproduced", "keep the NMPC in charge"),
         # within 10 % of the paper's offset, just inside and just outside
         (_table2("not settled", 2.8493 * 1.09, "not settled", 3.1919 * 0.91), "reproduced", "keep the NMPC"),
-        (_table2("not settled", 2.8493 * 1.11, "not settled", 3.1919), "partly", "without a steady-state offset"),
-        (_table2("not settled", 2.8493, "not settled", 3.1919 * 0.89), "partly", "without a steady-state offset"),
+        (_table2("not settled", 2.8493 * 1.11, "not settled", 3.1919), "partly", "not the paper's offset"),
+        (_table2("not settled", 2.8493, "not settled", 3.1919 * 0.89), "partly", "not the paper's offset"),
         # our NMPC regulates to the upright: no offset left
-        (_table2("not settled", 0.0, "not settled", 0.0), "partly", "without a steady-state offset"),
-        (_table2("not settled", "failed", "not settled", 3.1919), "partly", "without a steady-state offset"),
+        (_table2("not settled", 0.0, "not settled", 0.0), "partly", "not the paper's offset"),
+        (_table2("not settled", "failed", "not settled", 3.1919), "partly", "not the paper's offset"),
         (_table2(1.2, 2.8493, "not settled", 3.1919), "not reproduced", "Small thresholds"),
         (_table2("not settled", 2.8493, 1.2, 3.1919), "not reproduced", "Small thresholds"),
     ],
@@ -231,10 +230,9 @@ def test_claim3_row(tmp_path, repo):
         "paper_value": "not settled; 2.8493 and 3.1919 deg",
         "our_value": "0.015: settling not settled, e_ss 2.9000 deg; 0.030: settling 1.25, e_ss 0.0026 deg",
         "verdict": "not reproduced",
-        "reason": "In our implementation the NMPC that stays in charge down to these thresholds regulates to the "
-        "upright without a steady-state offset (Eq. 38 penalises x - x_ref, x_ref = 0, and the prediction model "
-        "equals the plant), so small thresholds do not leave the paper's offset; that offset points to a model-plant "
-        "mismatch or solver setting it does not describe.",
+        "reason": "Measured: at these thresholds our closed loop leaves the steady-state errors above, not the "
+        "paper's offset (Eq. 38 penalises x - x_ref with x_ref = 0; the controllers' model equals the plant unless "
+        "controller_model says otherwise). u_max = 80.0 N m and sample time 0.02 s are our choices (paper silent).",
     }
     c = _claim(tmp_path, repo, 3, table2_threshold_indices=_table2("not settled", 2.9, "not settled", 3.0))
     assert (c["verdict"], c["reason"]) == ("reproduced", "Small thresholds keep the NMPC in charge near the upright.")
@@ -360,7 +358,7 @@ def test_claim5_row(tmp_path, repo):
         "our_value": "x0.8: 0.08; x0.9: 0.09; x1.1: 0.1; x1.2: 0.12",
         "verdict": "partly",
         "reason": "'Near' is read as at most 1 step of our candidate grid above the lower bound (<= 0.09 rad). The "
-        "optimum is the J5 minimum of a few-point scan, sensitive to the transient details the paper leaves open. "
+        "optimum is the J5 minimum over the candidate grid (studies.sensitivity.candidates). "
         "u_max = 80.0 N m and sample time 0.02 s are our choices (paper silent).",
     }
 
@@ -442,7 +440,7 @@ SD = {"hybrid": 0.1, "lqr": 0.05, "nmpc": 0.4}
 def test_claim6_hybrid_settles_fastest(tmp_path, repo, settling, verdict):
     c = _claim(tmp_path, repo, 6, table5_large_angle=_table5(settling, SD))
     assert c["verdict"] == verdict, c["our_value"]
-    assert ("Same ranking." == c["reason"]) == (verdict == "reproduced")
+    assert c["reason"].startswith("Same ranking.") == (verdict == "reproduced")
     if verdict != "reproduced":
         assert "u_max = 80.0 N m" in c["reason"]
 
@@ -452,7 +450,12 @@ def test_claim6_hybrid_settles_fastest(tmp_path, repo, settling, verdict):
     [
         ({"hybrid": 0.7, "lqr": 1.0, "nmpc": 3.0}, SD, "reproduced", "Same ranking."),
         # slowest everywhere, but no residual oscillation (what our NMPC does)
-        ({"hybrid": 0.7, "lqr": 1.0, "nmpc": 3.0}, {**SD, "nmpc": 0.001}, "partly", "no residual oscillation"),
+        (
+            {"hybrid": 0.7, "lqr": 1.0, "nmpc": 3.0},
+            {**SD, "nmpc": 0.001},
+            "partly",
+            "NMPC's steady-state SD is at most",
+        ),
         # largest oscillation at one angle only, never slowest
         ({"hybrid": 0.7, "lqr": 3.0, "nmpc": 0.5}, {**SD, "nmpc": [0.4, 0.01, 0.01]}, "partly", "at most 0.4000"),
         # slowest and most oscillating at one angle: not at every angle
@@ -460,13 +463,23 @@ def test_claim6_hybrid_settles_fastest(tmp_path, repo, settling, verdict):
             {"hybrid": 0.7, "lqr": [1.0, 3.0, 3.0], "nmpc": 2.0},
             {**SD, "nmpc": [0.4, 0.01, 0.01]},
             "partly",
-            "no residual oscillation",
+            "NMPC's steady-state SD is at most",
         ),
         # an unsettled NMPC run counts as slowest
-        ({"hybrid": 0.7, "lqr": 1.0, "nmpc": "not settled"}, {**SD, "nmpc": 0.001}, "partly", "no residual"),
+        (
+            {"hybrid": 0.7, "lqr": 1.0, "nmpc": "not settled"},
+            {**SD, "nmpc": 0.001},
+            "partly",
+            "steady-state SD is at most",
+        ),
         # largest oscillation everywhere, slowest nowhere
         ({"hybrid": 0.7, "lqr": 3.0, "nmpc": 0.5}, SD, "partly", "See the per-angle ranking."),
-        ({"hybrid": 0.7, "lqr": 3.0, "nmpc": 0.5}, {**SD, "nmpc": 0.01}, "not reproduced", "no residual oscillation"),
+        (
+            {"hybrid": 0.7, "lqr": 3.0, "nmpc": 0.5},
+            {**SD, "nmpc": 0.01},
+            "not reproduced",
+            "NMPC's steady-state SD is at most",
+        ),
     ],
 )
 def test_claim7_nmpc_slowest_and_most_oscillating(tmp_path, repo, settling, sd, verdict, says):
@@ -477,11 +490,8 @@ def test_claim7_nmpc_slowest_and_most_oscillating(tmp_path, repo, settling, sd, 
 
 
 RANKING_6 = (
-    "Settling times are set by the torque bound and sample time, which the paper does not state (u_max = 80.0 N m "
-    "and sample time 0.02 s are our choices (paper silent)). With Eq. 39's weights (wheel position y weighted 500 "
-    "against pitch 1000, no terminal term, our horizon nmpc.horizon) our NMPC also steers the wheel back towards "
-    "y = 0 during the recovery, which costs pitch settling time (Fig. 5), and the hybrid inherits that transient "
-    "until it hands over to LQR at theta_sw."
+    "u_max = 80.0 N m and sample time 0.02 s are our choices (paper silent); Eq. 39 weights the wheel position y "
+    "with 500 against pitch 1000, no terminal term."
 )
 
 
@@ -519,11 +529,7 @@ def test_claims6_and_7_need_every_run_of_the_paper(tmp_path, repo, claim_id):
     )
 
 
-NO_OSCILLATION = (
-    "Our NMPC (prediction model = plant, converged solves at every sample) has no residual oscillation (steady-state "
-    "SD at most {:.4f} deg). The paper's NMPC oscillation (SD up to 1.3004 deg) suggests a model-plant mismatch or "
-    "solver effects it does not describe."
-)
+NO_OSCILLATION = "Measured: our NMPC's steady-state SD is at most {:.4f} deg against the paper's 1.3004 deg."
 
 
 def test_claim7_row(tmp_path, repo):
@@ -580,7 +586,7 @@ def _table7(repo, **changed):
     return t
 
 
-BOUND = "Recoverability is decided by the unstated torque bound (our u_max = 80.0 N m)"
+BOUND = "Our u_max = 80.0 N m (paper silent)"
 SMC_DESIGN = (
     "; the paper does not give its SMC design (ours: regular-form sliding surface, hybridbalance.studies.smc_tuning)."
 )
@@ -670,13 +676,15 @@ PATTERN = "the paper's pattern (SMC 35-40 deg, hybrid >= 45 deg)"
         (
             (30.0, 50.0, 60.0),
             (40.0, 50.0, 60.0),
-            f"no swept torque bound gives {PATTERN}; both controllers' limits grow together with u_max.",
+            f"no swept torque bound gives {PATTERN}; both controllers' limits grow with u_max.",
         ),
         (  # the hybrid falls short at 80 N m
             (30.0, 38.0, 55.0),
             (40.0, 44.9, 60.0),
-            f"no swept torque bound gives {PATTERN}; both controllers' limits grow together with u_max.",
+            f"no swept torque bound gives {PATTERN}; both controllers' limits grow with u_max.",
         ),
+        # a limit that does not grow with the bound is not said to grow
+        ((30.0, 50.0, 45.0), (40.0, 50.0, 60.0), f"no swept torque bound gives {PATTERN}."),
     ],
 )
 def test_claim8_torque_sweep_says_where_the_pattern_holds(tmp_path, repo, smc, hybrid, says):
@@ -731,10 +739,7 @@ def test_claim9_reason_says_when_the_lqr_alone_handled_every_pulse(tmp_path, rep
     assert "theta_sw" not in above["reason"]
 
 
-PULSE_CHOICES = (
-    "Pulse onset 2.0 s, length 0.1 s and the upright initial state are our choices (paper silent); the recovery time "
-    "depends on them."
-)
+PULSE_CHOICES = "Pulse onset 2.0 s, length 0.1 s and the upright initial state are our choices (paper silent)."
 
 
 def test_claim9_row(tmp_path, repo):
@@ -749,8 +754,8 @@ def test_claim9_row(tmp_path, repo):
         "recovered; 70 N: peak 5.00 deg, recovery 5.12 s, recovered; 80 N: peak 5.70 deg, recovery 5.12 s, recovered",
         "verdict": "partly",
         "reason": PULSE_CHOICES + " Every pulse's peak (5.70 deg at most) stays below theta_sw = 5.73 deg, so the "
-        "LQR alone handles it and the closed loop is linear: the response scales with the force and the recovery "
-        "time (to a fixed fraction of the peak, studies.pulse.recovery_band_fraction) is the same for every magnitude.",
+        "LQR alone acts; recovery times (to a fixed fraction of the peak, studies.pulse.recovery_band_fraction): "
+        "5.12 s.",
     }
 
 
@@ -787,10 +792,8 @@ def test_claim9_needs_every_pulse_of_the_paper(tmp_path, repo):
 
 # The paper: 10/20/30 N give 3.62/5.89/8.11 deg; reproduced within 10 % of every value.
 STEP_REASON = (
-    "The step start (10 deg initial tilt, onset 2.0 s; paper: onset 2 s, initial state not stated) is our choice; the "
-    "post-step peak depends on how far the initial recovery has come at the onset and on the controller's steady "
-    "lean under a constant force (no integral action in Eqs. 37-38). u_max = 80.0 N m and sample time 0.02 s are our "
-    "choices (paper silent)."
+    "The step start (10 deg initial tilt, onset 2.0 s; paper: onset 2 s, initial state not stated) is our choice; "
+    "Eqs. 37-38 have no integral action. u_max = 80.0 N m and sample time 0.02 s are our choices (paper silent)."
 )
 
 
@@ -889,9 +892,8 @@ def test_claim11_row(tmp_path, repo):
         "verdict": "partly",
         "reason": "'Larger' is read as at least 1.5 x every other coefficient's SD. Our contact plant is a planar "
         "pymunk rigid-body model with Coulomb friction (the paper's 'spatial contact model' is not described); initial "
-        "tilt 10 deg is our choice (paper silent). At low mu the available traction mu (m_p + 2 m_w) g is far below "
-        "the commanded force, the wheels spin, and any recovery comes from the motor reaction torque on the body "
-        "(motor speeds far above a real hub motor's), which the paper's model (Eq. 31) does not have.",
+        "tilt 10 deg is our choice (paper silent). The slip fraction and motor speed per mu are measured above; the "
+        "plant applies the motor reaction torque to the body, which the paper's model (Eq. 31) does not have.",
     }
 
 

@@ -50,6 +50,25 @@ def test_every_hypothesis_has_a_row_and_every_claim_a_verdict(forensics):
             assert (forensics / "paper_figures" / f"{slug}.{ext}").stat().st_size > 1000
 
 
+def test_every_claim_reason_cites_the_search_and_the_report_says_what_it_found(forensics):
+    claims = pd.read_csv(forensics / "results/forensics/claims.csv", keep_default_na=False)
+    default = pd.read_csv(forensics / "results/report/claims.csv", keep_default_na=False)
+    assert claims["claim_id"].tolist() == list(range(1, 15))
+    assert claims["verdict"].tolist() == default["verdict"].tolist()
+    for (_, c), (_, d) in zip(claims.iterrows(), default.iterrows()):
+        assert c["reason"].startswith(d["reason"] + " Search"), c["claim_id"]
+    t5 = claims[claims["source"].str.contains("Table 5")]
+    assert len(t5) == 2 and t5["reason"].str.contains("Certificate (results/forensics/time_optimal_claims.csv)").all()
+    text = (forensics / "paper_figures/forensics.md").read_text()
+    for section in (
+        "## Claims: the hypotheses that change a verdict",
+        "## Every claim, with what the search and the certificate measured",
+        "## What would make the paper's numbers come out",
+    ):
+        assert section in text
+    assert "forensics.md" in (forensics / "paper_figures/reproduction.md").read_text()
+
+
 def test_a_metrics_only_hypothesis_reuses_the_default_runs_and_changes_its_tables(forensics):
     h = forensics / "results/forensics/h"
     runs = {d.name: json.loads((d / "summary.json").read_text())["runs"] for d in h.iterdir()}
@@ -144,9 +163,10 @@ def test_the_forensic_page_renders_every_figure_and_table_in_a_real_browser(fore
     assert m, "the page never finished loading: " + r.stdout[:500]
     check = json.loads(_html.unescape(m.group(1)))
     assert check["imgs"] == [1, 1] and check["caps"] == [1, 1], check  # tornado and verdict matrix
-    assert len(check["rows"]) == 3 and all(check["tcaps"]), check  # hypotheses, verdict changes, certificate
+    # hypotheses, verdict changes, certificate, every claim
+    assert len(check["rows"]) == 4 and all(check["tcaps"]), check
     hyp = pd.read_csv(forensics / "results/forensics/hypotheses.csv", keep_default_na=False)
     bounds = pd.read_csv(forensics / "results/forensics/time_optimal_bounds.csv", keep_default_na=False)
-    assert check["rows"][0] == len(hyp) and check["rows"][2] == len(bounds), check
+    assert check["rows"][0] == len(hyp) and check["rows"][2] == len(bounds) and check["rows"][3] == 14, check
     console = [line for line in r.stderr.splitlines() if ":CONSOLE" in line]
     assert not console, console

@@ -191,6 +191,8 @@ Verdicts: reproduced: 2, partly: 2, not reproduced: 1, not testable: 9
 
 Settings the paper leaves open, and our choices: u_max = 80.0 N m and sample time 0.02 s are our choices (paper silent); the rest are in `config/config.yaml` with their reasons.
 
+Reasons state what this build measured. The causes are tested by the forensic search, which is not part of this target (`snakemake -c2 forensics`): its report `paper_figures/forensics.md` and `results/forensics/claims.csv` repeat every claim with the searched assumptions that change its verdict, the physical-limit certificate and what would make the paper's numbers come out.
+
 ## Claims
 
 ### 1. claim 1 (-)
@@ -247,7 +249,7 @@ Settings the paper leaves open, and our choices: u_max = 80.0 N m and sample tim
 - paper: SMC stable 35, failed 40; hybrid stable at all angles
 - ours: hybrid 45: stable; smc 35: stable; smc 40: stable
 - **verdict: partly**
-- reason: Outcomes differ at smc 40 deg (stable, paper failed). Recoverability is decided by the unstated torque bound (our u_max = 80.0 N m); the paper does not give its SMC design (ours: regular-form sliding surface, hybridbalance.studies.smc_tuning).
+- reason: Outcomes differ at smc 40 deg (stable, paper failed). Our u_max = 80.0 N m (paper silent); the paper does not give its SMC design (ours: regular-form sliding surface, hybridbalance.studies.smc_tuning).
 
 ### 9. claim 9 (-)
 
@@ -593,14 +595,14 @@ def test_claim12_a_failed_pair_is_left_out_of_the_comparison():
     )
 
 
-def _save_run(d: Path, controller: str, angle: float, modes: list[str], iterations: int, outcome="completed"):
+def _save_run(d: Path, controller: str, angle: float, modes: list[str], iterations: int, outcome="completed", u=None):
     from hybridbalance.simulate import RunRecord
 
     n = len(modes) + 1
     rec = RunRecord(
         t=np.arange(n) * 0.02,
         x=np.zeros((n, 4)),
-        u=np.zeros(n),
+        u=np.zeros(n) if u is None else np.asarray(u, float),
         mode=modes + modes[-1:],
         force=np.zeros(n),
         outcome=outcome,
@@ -609,6 +611,36 @@ def _save_run(d: Path, controller: str, angle: float, modes: list[str], iteratio
     csv, meta = d / f"{controller}_{angle:g}deg.csv", d / f"{controller}_{angle:g}deg.json"
     rec.save(csv, meta, {"case": {"controller": controller, "theta0_deg": angle}})
     return csv, meta
+
+
+def test_peak_inputs_are_the_largest_applied_magnitude_of_each_run(tmp_path):
+    from hybridbalance.reproduction import peak_inputs
+
+    runs = [
+        _save_run(tmp_path, "lqr", 35.0, ["lqr"] * 3, 0, u=[-80.0, 12.5, 3.0, 3.0]),
+        _save_run(tmp_path, "nmpc", 40.0, ["nmpc"] * 3, 9, u=[50.0, -61.25, 0.0, 0.0]),
+    ]
+    assert peak_inputs(runs).to_dict("records") == [
+        {"initial_angle_deg": 35.0, "controller": "lqr", "max_abs_u_Nm": 80.0},
+        {"initial_angle_deg": 40.0, "controller": "nmpc", "max_abs_u_Nm": 61.25},
+    ]
+    assert peak_inputs([]).columns.tolist() == ["initial_angle_deg", "controller", "max_abs_u_Nm"]
+
+
+def test_claim6_quotes_the_measured_peak_input_of_every_large_angle_run(tmp_path, repo):
+    runs = [
+        _save_run(tmp_path, "lqr", 35.0, ["lqr"] * 3, 0, u=[-80.0, 12.5, 3.0, 3.0]),
+        _save_run(tmp_path, "hybrid", 35.0, ["nmpc", "lqr", "lqr"], 4, u=[79.9, 1.0, 0.0, 0.0]),
+    ]
+    cfg = {"simulation": {"u_max": 80.0, "sample_time": 0.02}}
+    t5 = pd.read_csv(repo / "config/paper/table5_large_angle.csv", dtype=str, keep_default_na=False)
+    res = _tables(tmp_path)
+    t5.to_csv(res / "tables" / "table5_large_angle.csv", index=False)
+    reason = _claim(evaluate_claims(res, repo / "config/paper", cfg, runs), 6)["reason"]
+    assert reason.endswith(
+        "Largest applied |u| per run (N m): hybrid 35 deg 79.9; lqr 35 deg 80.0; 1 of 2 runs reach the bound "
+        "u_max = 80 N m."
+    ), reason
 
 
 def test_claim12_no_runs_is_an_empty_table():

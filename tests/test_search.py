@@ -163,7 +163,7 @@ def test_an_unknown_run_kind_is_named(tmp_path):
 
 
 def test_flips_lists_only_recomputed_verdicts_that_differ_from_the_default():
-    from hybridbalance.forensics.search import flips
+    from hybridbalance.forensics.report import flips
 
     s = [
         summary("default", "default", "default", 1.0, 1.0, ["partly", "reproduced", NOT_RECOMPUTED]),
@@ -179,7 +179,7 @@ def test_flips_lists_only_recomputed_verdicts_that_differ_from_the_default():
 
 
 def test_the_report_names_the_best_fit_the_flips_and_the_claims_never_reproduced(tmp_path):
-    from hybridbalance.forensics.search import report_text
+    from hybridbalance.forensics.report import report_text
 
     s = [
         summary("default", "default", "default", 1.0, 1.0, ["partly", "reproduced", "not reproduced"]),
@@ -203,3 +203,81 @@ def test_the_report_names_the_best_fit_the_flips_and_the_claims_never_reproduced
     assert "| 15 | 15 | 15 | 15 | 9.3483 | 9.3483 | 9.9 | 0.4477 | 0.4477 | 0.4477 |" in text
     hyp, claims = collect(s[:1] + [summary("a--1", "a", "1", 1.2, 0.9, ["partly"] * 3)])
     assert "No searched hypothesis is closer" in report_text(hyp, claims, best_fit(hyp), tmp_path, paper)
+
+
+# ------------------------------------------------------------------ the search's reasons per claim
+
+CERT_COLUMNS = ["table", "controller", "initial_angle_deg", "claimed_settling_time_s", "u_max", "first_entry_bound_s"]
+
+
+def _claims_table(verdicts, sources=None):
+    from hybridbalance.reproduction import CLAIM_COLUMNS
+
+    rows = [
+        [i, (sources or {}).get(i, "Sect. x"), f"statement {i}", "p", "o", v, f"measured {i}."]
+        for i, v in enumerate(verdicts, 1)
+    ]
+    return pd.DataFrame(rows, columns=CLAIM_COLUMNS)
+
+
+def _cert(rows):
+    cols = [*CERT_COLUMNS, "verdict", "smallest_feasible_u_max"]
+    return pd.DataFrame(rows, columns=cols)
+
+
+def test_forensic_reasons_cite_the_search_and_the_certificate_and_nothing_else():
+    from hybridbalance.forensics.report import forensic_claims
+
+    s = [
+        summary("default", "default", "default", 1.0, 1.0, ["partly", "reproduced", NOT_RECOMPUTED]),
+        summary("a--1", "a", "1", 0.8, 0.9, ["reproduced", "reproduced", NOT_RECOMPUTED]),
+        summary("b--x", "b", "x", 0.9, 1.1, ["not reproduced", "reproduced", NOT_RECOMPUTED]),
+        summary("b--y", "b", "y", 0.9, 1.1, ["partly", NOT_RECOMPUTED, NOT_RECOMPUTED]),
+    ]
+    _, sens = collect(s)
+    claims = _claims_table(["partly", "reproduced", "not reproduced"], {1: "Table 5 / Sect. 4.3.3"})
+    cert = _cert(
+        [
+            ["Table 5", "hybrid", 35, 0.65, 80, 0.23, "feasible", 35.7],
+            ["Table 5", "hybrid", 40, 0.6662, 80, 0.27, "feasible", 42.7],
+            ["Table 5", "hybrid", 40, 0.6662, 40, 0.98, "impossible", 42.7],
+            ["Table 6", "smc", 15, 9.3, 80, 0.11, "feasible", 12.6],
+        ]
+    )
+    out = forensic_claims(claims, sens, cert, 80.0)
+    assert out["reason"][0] == (
+        "measured 1. Search (3 hypotheses over 2 families, results/forensics/claim_sensitivity.csv): the verdict "
+        "changes under a = 1 (reproduced); b = x (not reproduced) and stays partly under the other 1. Reproduced "
+        "under: a = 1. Certificate (results/forensics/time_optimal_claims.csv): at u_max = 80 N m, 2 of 2 settling "
+        "times the paper claims in Table 5 are no shorter than the least time to first enter the band, so the "
+        "torque bound alone does not rule them out. The smallest u_max under which each is feasible: 35.7 to 42.7 "
+        "N m."
+    )
+    assert out["changed_by"][0] == "a--1: reproduced; b--x: not reproduced"
+    # recomputed under 2 of the 3 hypotheses: reproduced under both, no "reproduced under" for a reproduced claim
+    assert out["reason"][1] == (
+        "measured 2. Search (2 hypotheses over 2 families, results/forensics/claim_sensitivity.csv): reproduced "
+        "under every one."
+    )
+    assert out["changed_by"][1] == ""
+    assert out["reason"][2].startswith("measured 3. Search: not tested;")
+    # below the bound at our u_max: named
+    out = forensic_claims(claims, sens, cert, 40.0)
+    assert "at u_max = 40 N m, 0 of 1 settling times" in out["reason"][0]
+    assert "; below it: hybrid 40 deg (0.6662 s, impossible)." in out["reason"][0]
+    far = forensic_claims(claims, sens, cert, 120.0)["reason"][0]
+    assert "our u_max = 120 N m is not among its swept bounds" in far
+    # without a certificate, or for a claim on no certified table, no certificate sentence
+    assert "Certificate" not in forensic_claims(claims, sens, None, 80.0)["reason"][0]
+    assert all("Certificate" not in r for r in out["reason"][1:])
+
+
+def test_forensic_claims_refuse_a_search_default_that_is_not_the_pipeline_default():
+    from hybridbalance.forensics.report import forensic_claims
+
+    _, sens = collect([summary("default", "default", "default", 1.0, 1.0, ["partly", "reproduced"])])
+    with pytest.raises(ValueError, match=r"disagree on claim\(s\) 2;"):
+        forensic_claims(_claims_table(["partly", "not reproduced"]), sens, None, 80.0)
+    # a claim the search does not recompute is no disagreement
+    _, sens = collect([summary("default", "default", "default", 1.0, 1.0, ["partly", NOT_RECOMPUTED])])
+    assert len(forensic_claims(_claims_table(["partly", "not reproduced"]), sens, None, 80.0)) == 2

@@ -16,8 +16,11 @@ Verdicts: ``reproduced`` (the claim holds in our results, numbers within the sta
 tolerance where the claim is numeric), ``partly`` (the qualitative statement holds but the
 numbers do not, or only part of a compound claim holds), ``not reproduced``, ``not
 testable`` (no independent data, e.g. lab prototype logs). The decision rule of each claim
-is written in its function; every reason names its cause: a setting the paper leaves open
-(and our choice), a model difference, a paper misprint, or a numerical effect.
+is written in its function. A reason states only what this build measured and the settings the
+paper leaves open (our choices), never a cause no run has shown: the causes are tested by the
+forensic search (``snakemake -c2 forensics``, :mod:`hybridbalance.forensics`), whose report
+``paper_figures/forensics.md`` repeats every claim with what the search and the physical-limit
+certificate measured.
 """
 
 from __future__ import annotations
@@ -161,10 +164,10 @@ def _c1(inp: _Inputs) -> Claim:
     )
     verdict = "reproduced" if monotone and sharper else ("partly" if monotone else "not reproduced")
     reason = (
-        "The paper does not define the mismatch metric; ours (max |thetaddot_nl - thetaddot_lin| over a "
-        "theta/thetadot grid with the LQR input, hybridbalance.studies.linearisation) grows as range^3, so the "
-        "step to the range outside the search interval is the steepest. Only the trend is comparable: Fig. 3's "
-        "values are not printed."
+        "The paper does not define the mismatch metric; ours is max |thetaddot_nl - thetaddot_lin| over a "
+        "theta/thetadot grid with the LQR input (hybridbalance.studies.linearisation), its growth per rad "
+        "between consecutive ranges as measured above. Only the trend is comparable: Fig. 3's values are not "
+        "printed."
     )
     return Claim(
         "Fig. 3 / Sect. 3.4.1",
@@ -223,13 +226,12 @@ def _c3(inp: _Inputs) -> Claim:
         verdict = "not reproduced"
     reason = (
         (
-            "In our implementation the NMPC that stays in charge down to these thresholds regulates to the upright "
-            "without a steady-state offset (Eq. 38 penalises x - x_ref, x_ref = 0, and the prediction model equals "
-            "the plant), so small thresholds do not leave the paper's offset; that offset points to a model-plant "
-            "mismatch or solver setting it does not describe."
+            "Measured: at these thresholds our closed loop leaves the steady-state errors above, not the paper's "
+            "offset (Eq. 38 penalises x - x_ref with x_ref = 0; the controllers' model equals the plant unless "
+            "controller_model says otherwise). " + _setting_note(inp) + "."
         )
         if not all(near)
-        else ("Small thresholds keep the NMPC in charge near the upright.")
+        else "Small thresholds keep the NMPC in charge near the upright."
     )
     ths, errs = list(unsettled["threshold_rad"]), list(unsettled["steady_state_error_deg"])
     return Claim(
@@ -320,8 +322,8 @@ def _c5(inp: _Inputs) -> Claim:
         ours,
         verdict,
         f"'Near' is read as at most {NEAR_BOUND_STEPS} step of our candidate grid above the lower bound (<= "
-        f"{near_limit:g} rad). The optimum is the J5 minimum of a few-point scan, sensitive to the transient "
-        "details the paper leaves open. " + _setting_note(inp) + ".",
+        f"{near_limit:g} rad). The optimum is the J5 minimum over the candidate grid (studies.sensitivity."
+        "candidates). " + _setting_note(inp) + ".",
     )
 
 
@@ -353,18 +355,23 @@ def _c6(inp: _Inputs) -> Claim:
             + ", ".join(f"{c} {_fmt(v, 3) if v is not None else NOT_SETTLED}" for c, v in sorted(ts.items()))
         )
     verdict = "reproduced" if all(wins) else ("partly" if any(wins) else "not reproduced")
+    peaks = peak_inputs(inp.runs) if inp.runs else None
+    u_max = _num(inp.setting("simulation.u_max"))
     reason = (
-        (
-            "Settling times are set by the torque bound and sample time, which the paper does not state ("
-            + _setting_note(inp)
-            + f"). With Eq. 39's weights (wheel position y weighted {q[0]} against pitch "
-            f"{q[1]}, no terminal term, our horizon nmpc.horizon) our NMPC also steers the wheel back towards "
-            "y = 0 during the recovery, which costs pitch settling time (Fig. 5), and the hybrid inherits that "
-            "transient until it hands over to LQR at theta_sw."
-        )
-        if not all(wins)
-        else "Same ranking."
+        ("Same ranking. " if all(wins) else "")
+        + _setting_note(inp)
+        + (f"; Eq. 39 weights the wheel position y with {q[0]} against pitch {q[1]}, no terminal term.")
     )
+    if peaks is not None and not peaks.empty and u_max is not None:
+        at_bound = peaks[peaks["max_abs_u_Nm"] >= u_max * (1 - 1e-9)]
+        reason += (
+            " Largest applied |u| per run (N m): "
+            + "; ".join(
+                f"{r.controller} {r.initial_angle_deg:g} deg {r.max_abs_u_Nm:.1f}"
+                for r in peaks.sort_values(["initial_angle_deg", "controller"]).itertuples()
+            )
+            + f"; {len(at_bound)} of {len(peaks)} runs reach the bound u_max = {u_max:g} N m."
+        )
     paper = " vs ".join(f"{c} " + "/".join(g["settling_time_s"]) + " s" for c, g in p5.groupby("controller"))
     return Claim(
         "Table 5 / Sect. 4.3.3",
@@ -401,10 +408,8 @@ def _c7(inp: _Inputs) -> Claim:
     paper_sd = max(p5.loc[p5["controller"] == "nmpc", "steady_state_sd_deg"], key=float)
     reason = (
         (
-            f"Our NMPC (prediction model = plant, converged solves at every sample) has no residual oscillation "
-            f"(steady-state SD at most {max(v for v in sd_n if v is not None):.4f} deg). The paper's NMPC "
-            f"oscillation (SD up to {paper_sd} deg) suggests a model-plant mismatch or solver effects it does not "
-            "describe."
+            f"Measured: our NMPC's steady-state SD is at most {max(v for v in sd_n if v is not None):.4f} deg "
+            f"against the paper's {paper_sd} deg."
         )
         if not all(osc) and sd_n and all(v is not None for v in sd_n)
         else ("Same ranking." if all(both) else "See the per-angle ranking.")
@@ -449,8 +454,7 @@ def _c8(inp: _Inputs) -> Claim:
         if not differ
         else "Outcomes differ at "
         + "; ".join(f"{c} {a:g} deg ({got[(c, a)]}, paper {want[(c, a)]})" for c, a in differ)
-        + ". Recoverability is decided by the unstated torque bound (our u_max = "
-        + f"{inp.setting('simulation.u_max')} N m)"
+        + f". Our u_max = {inp.setting('simulation.u_max')} N m (paper silent)"
         + (
             "; the paper does not give its SMC design (ours: regular-form sliding surface, "
             "hybridbalance.studies.smc_tuning)."
@@ -468,6 +472,10 @@ def _c8(inp: _Inputs) -> Claim:
             if max(smc_holds) <= (ang.get(("smc", u)) or 0) < min(smc_fails)
             and (ang.get(("hybrid", u)) or 0) >= max(hybrid_holds)
         ]
+        grows = all(
+            all(a is not None for a in seq) and all(x < y for x, y in zip(seq, seq[1:]))
+            for seq in ([ang.get((c, u)) for u in bounds] for c in ("smc", "hybrid"))
+        )
         summary = "; ".join(
             f"{u:g} N m: SMC {_fmt(ang.get(('smc', u)), 1)}, hybrid {_fmt(ang.get(('hybrid', u)), 1)} deg"
             for u in bounds
@@ -475,8 +483,8 @@ def _c8(inp: _Inputs) -> Claim:
         reason += f" Largest recoverable angle by bisection ({summary}): " + (
             f"the paper's pattern ({pattern_text}) holds at {_slash(pattern)} N m."
             if pattern
-            else f"no swept torque bound gives the paper's pattern ({pattern_text}); both "
-            "controllers' limits grow together with u_max."
+            else f"no swept torque bound gives the paper's pattern ({pattern_text})"
+            + ("; both controllers' limits grow with u_max." if grows else ".")
         )
     except FileNotFoundError:
         pass
@@ -510,16 +518,17 @@ def _c9(inp: _Inputs) -> Claim:
     verdict = "reproduced" if bounded and recovered and slower_ok else ("partly" if bounded else "not reproduced")
     reason = (
         f"Pulse onset {inp.setting('studies.pulse.onset')} s, length {inp.setting('studies.pulse.pulse_duration')} s "
-        "and the upright initial state are our choices (paper silent); the recovery time depends on them."
+        "and the upright initial state are our choices (paper silent)."
     )
     peaks = [_num(r["peak_deviation_deg"]) for _, r in rows]
     theta_sw = _num(inp.setting("hybrid.theta_sw"))
     if theta_sw is not None and all(p is not None and p < math.degrees(theta_sw) for p in peaks):
         reason += (
             f" Every pulse's peak ({max(peaks):.2f} deg at most) stays below theta_sw = {math.degrees(theta_sw):.2f}"
-            " deg, so the LQR alone handles it and the closed loop is linear: the response scales with the "
-            "force and the recovery time (to a fixed fraction of the peak, studies.pulse.recovery_band_fraction)"
-            " is the same for every magnitude."
+            " deg, so the LQR alone acts; recovery times (to a fixed fraction of the peak, "
+            "studies.pulse.recovery_band_fraction): "
+            + _slash(sorted({round(v, 3) for v in rec.values() if v is not None}))
+            + " s."
         )
     return Claim(
         "Fig. A1 / Sect. 4.3.5",
@@ -551,14 +560,10 @@ def _c10(inp: _Inputs) -> Claim:
         verdict = "partly"
     else:
         verdict = "not reproduced"
-    # the post-step deviation is set by the controller's integral-free steady state under a constant
-    # force, hence by the LQR/NMPC weights, and by how far the initial recovery has come
     reason = (
         f"The step start ({inp.setting('studies.step.initial_angle_deg')} deg initial tilt, onset "
         f"{inp.setting('studies.step.onset')} s; paper: onset {inp.paper_text('step_disturbance_onset')[0]} s, "
-        "initial state not stated) is our choice; the post-step peak depends on how far the initial recovery "
-        "has come at the onset and on the controller's steady lean under a constant force (no integral action "
-        "in Eqs. 37-38). " + _setting_note(inp) + "."
+        "initial state not stated) is our choice; Eqs. 37-38 have no integral action. " + _setting_note(inp) + "."
     )
     return Claim(
         "Sect. 4.3.5 / Fig. D1",
@@ -596,9 +601,8 @@ def _c11(inp: _Inputs) -> Claim:
         f"'Larger' is read as at least {LARGER_SD_FACTOR} x every other coefficient's SD. Our contact plant is a "
         "planar pymunk rigid-body model with Coulomb friction (the paper's 'spatial contact model' is not "
         f"described); initial tilt {inp.setting('studies.friction.initial_angle_deg')} deg is our choice (paper "
-        "silent). At low mu the available traction mu (m_p + 2 m_w) g is far below the commanded force, the "
-        "wheels spin, and any recovery comes from the motor reaction torque on the body (motor speeds far above "
-        "a real hub motor's), which the paper's model (Eq. 31) does not have."
+        "silent). The slip fraction and motor speed per mu are measured above; the plant applies the motor "
+        "reaction torque to the body, which the paper's model (Eq. 31) does not have."
     )
     return Claim(
         "Table 8 / Sect. 4.3.6",
@@ -634,6 +638,24 @@ def nmpc_work(runs: Sequence[tuple[str | Path, str | Path]]) -> pd.DataFrame:
     return pd.DataFrame(
         rows, columns=["initial_angle_deg", "controller", "outcome", "nmpc_solves", "solver_iterations"]
     )
+
+
+def peak_inputs(runs: Sequence[tuple[str | Path, str | Path]]) -> pd.DataFrame:
+    """The largest applied |u| of each saved run: ``initial_angle_deg, controller, max_abs_u_Nm``."""
+    from hybridbalance.studies.cases import load_run
+
+    rows = []
+    for csv_path, meta_path in runs:
+        rec, case = load_run(csv_path, meta_path)
+        u = np.abs(np.asarray(rec.u, dtype=float))
+        rows.append(
+            {
+                "initial_angle_deg": float(case.theta0_deg),
+                "controller": case.controller,
+                "max_abs_u_Nm": float(np.nanmax(u)) if u.size else math.nan,
+            }
+        )
+    return pd.DataFrame(rows, columns=["initial_angle_deg", "controller", "max_abs_u_Nm"])
 
 
 def computation_verdict(work: pd.DataFrame) -> tuple[str, str, str]:
@@ -911,6 +933,11 @@ def write_report(
         "Settings the paper leaves open, and our choices: "
         + _setting_note(_Inputs(results, paper, cfg))
         + "; the rest are in `config/config.yaml` with their reasons.",
+        "",
+        "Reasons state what this build measured. The causes are tested by the forensic search, which is "
+        "not part of this target (`snakemake -c2 forensics`): its report `paper_figures/forensics.md` and "
+        "`results/forensics/claims.csv` repeat every claim with the searched assumptions that change its "
+        "verdict, the physical-limit certificate and what would make the paper's numbers come out.",
         "",
         "## Claims",
         "",

@@ -119,8 +119,6 @@ checkpoint forensic_one_factor:
 rule forensic_search:
     input:
         summaries=lambda w: forensic_summaries(1) + forensic_summaries(2),
-        bounds="results/forensics/time_optimal_bounds.csv",
-        paper=PAPER_TABLES,
         code=code("forensic_search", controllers=[], plants=[]),
     output:
         hypotheses="results/forensics/hypotheses.csv",
@@ -128,13 +126,36 @@ rule forensic_search:
         paper_fit=FORENSICS["paper_fit"],
         tornado=figure("fig_forensics_tornado"),
         matrix=figure("fig_forensics_verdicts"),
-        report="paper_figures/forensics.md",
-        page="paper_figures/forensics.html",
     log:
         "logs/forensic_search/forensic_search.log",
     conda:
         ENV
-    params:
-        paper_dir=lambda w, input: os.path.dirname(input.paper[0]),
     script:
         "../scripts/forensic_search.py"
+
+
+# The search's report: the reproduction report's claims (results/report/claims.csv, the default
+# target's) with what the search and the certificate measured, forensics.md and forensics.html.
+rule forensic_report:
+    input:
+        summaries=lambda w: forensic_summaries(1) + forensic_summaries(2),
+        claims="results/report/claims.csv",
+        certificate="results/forensics/time_optimal_claims.csv",
+        bounds="results/forensics/time_optimal_bounds.csv",
+        tornado=figure("fig_forensics_tornado"),
+        matrix=figure("fig_forensics_verdicts"),
+        paper=PAPER_TABLES,
+        code=code("forensic_report", controllers=[], plants=[]),
+    output:
+        claims="results/forensics/claims.csv",
+        report="paper_figures/forensics.md",
+        page="paper_figures/forensics.html",
+    log:
+        "logs/forensic_report/forensic_report.log",
+    conda:
+        ENV
+    params:
+        cfg=subconfig("simulation.u_max"),
+        paper_dir=lambda w, input: os.path.dirname(input.paper[0]),
+    script:
+        "../scripts/forensic_report.py"

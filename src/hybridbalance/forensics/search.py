@@ -34,9 +34,6 @@ __all__ = [
     "best_fit",
     "paper_fit_text",
     "write_search",
-    "flips",
-    "report_text",
-    "report_html",
 ]
 
 # The groups of runs a hypothesis recomputes, and the tables each group's runs make
@@ -275,12 +272,9 @@ def write_search(
     paper_fit: str | Path,
     tornado: Sequence[str | Path],
     matrix: Sequence[str | Path],
-    report: str | Path,
-    paper_dir: str | Path,
-    page: str | Path,
-    bounds: str | Path | None = None,
 ) -> None:
-    """Every output of the search from the per-hypothesis summaries."""
+    """The search's tables, figures and best-fit profile from the per-hypothesis summaries (its
+    report: :func:`hybridbalance.forensics.report.write_report`)."""
     from hybridbalance.figures.forensics import plot_tornado, plot_verdict_matrix
 
     summaries = [json.loads(Path(f).read_text()) for f in summary_files]
@@ -294,137 +288,3 @@ def write_search(
     Path(paper_fit).write_text(paper_fit_text(best, overrides, default))
     plot_tornado(hyp, *tornado)
     plot_verdict_matrix(claims, *matrix)
-    Path(report).write_text(report_text(hyp, claims, best, Path(summary_files[0]).parents[1], Path(paper_dir)))
-    figures = [
-        (tornado[1], "Distance to the paper per family, one factor at a time; the line is our default."),
-        (matrix[1], "Verdict of every claim under every hypothesis."),
-    ]
-    Path(page).write_text(report_html(hyp, claims, best, figures, bounds))
-
-
-def flips(claims: pd.DataFrame) -> pd.DataFrame:
-    """Per claim and hypothesis whose verdict differs from the default's (and was recomputed):
-    ``claim_id``, ``hypothesis``, ``family``, ``level``, ``default_verdict``, ``verdict``."""
-    default = claims[claims["hypothesis"] == DEFAULT_LEVEL].set_index("claim_id")["verdict"]
-    c = claims[(claims["hypothesis"] != DEFAULT_LEVEL) & (claims["verdict"] != NOT_RECOMPUTED)]
-    c = c.assign(default_verdict=c["claim_id"].map(default))
-    c = c[(c["verdict"] != c["default_verdict"]) & (c["default_verdict"] != NOT_RECOMPUTED)]
-    return c[["claim_id", "hypothesis", "family", "level", "default_verdict", "verdict"]].reset_index(drop=True)
-
-
-def report_text(hyp: pd.DataFrame, claims: pd.DataFrame, best: pd.Series, h_root: Path, paper_dir: Path) -> str:
-    """``forensics.md``: what the search found, every sentence a number of its tables."""
-    from hybridbalance.reproduction import SIDE_BY_SIDE, _md_table, side_by_side
-
-    default = hyp[hyp["hypothesis"] == DEFAULT_LEVEL].iloc[0]
-    dist_cols = [c for c in hyp.columns if c.startswith("distance_") and (hyp[c] != NOT_COMPUTED).any()]
-    one = hyp[hyp["stage"] == "one factor"]
-    out = [
-        "# Forensic reproduction: what the search found",
-        "",
-        f"{len(one) - 1} one-factor hypotheses over {one['family'].nunique() - 1} families, "
-        f"{(hyp['stage'] == 'factorial').sum()} combined in stage two (`results/forensics/hypotheses.csv`). "
-        "Distances to the paper (`hybridbalance.forensics.distance`; 0 = every cell as printed) are over the "
-        f"tables the search rebuilds ({', '.join(c.removeprefix('distance_') for c in dist_cols[:-1])}); "
-        f"not rebuilt: {default['tables_not_recomputed'] or 'none'}.",
-        "",
-        "## Hypotheses, closest to the paper first",
-        "",
-    ]
-    ranked = hyp.assign(_t=pd.to_numeric(hyp["distance_total"], errors="coerce")).sort_values(["_t", "hypothesis"])
-    cols = ["hypothesis", "stage", *dist_cols, "claims_reproduced", "claims_partly"]
-    out += [_md_table(ranked[cols]), ""]
-    out += ["## Claims: the hypotheses that change a verdict", ""]
-    f = flips(claims)
-    dv = claims[claims["hypothesis"] == DEFAULT_LEVEL].set_index("claim_id")["verdict"]
-    for cid in sorted(claims["claim_id"].unique()):
-        sub = f[f["claim_id"] == cid]
-        if dv.get(cid) == NOT_RECOMPUTED:
-            out.append(f"- Claim {cid}: not recomputed by the search (its tables are not rebuilt).")
-        elif sub.empty:
-            out.append(f"- Claim {cid}: {dv.get(cid)} under the default and under every searched hypothesis.")
-        else:
-            changes = "; ".join(f"{r.family} = {r.level}: {r.verdict}" for r in sub.itertuples())
-            out.append(f"- Claim {cid}: {dv.get(cid)} under the default; {changes}.")
-    rec = claims[claims["verdict"] != NOT_RECOMPUTED]
-    never = sorted(set(rec["claim_id"]) - set(rec.loc[rec["verdict"] == "reproduced", "claim_id"]))
-    out += [
-        "",
-        "## What would make the paper's numbers come out",
-        "",
-        "Claims no searched assumption reproduces: " + (", ".join(map(str, never)) or "none") + ".",
-        "",
-    ]
-    if best["hypothesis"] == DEFAULT_LEVEL:
-        out += ["No searched hypothesis is closer to the paper than our default both in total and on Table 5.", ""]
-        return "\n".join(out)
-    out += [
-        f"Best fit: `{best['hypothesis']}` ({best['stage']}; `{best['overrides']}`), written to the profile "
-        f"`paper_fit.yaml`. Distance in total {float(best['distance_total']):.4f} against the default's "
-        f"{float(default['distance_total']):.4f}; Table 5 {float(best['distance_table5']):.4f} against "
-        f"{float(default['distance_table5']):.4f}; claims reproduced {best['claims_reproduced']} "
-        f"(default {default['claims_reproduced']}), partly {best['claims_partly']}"
-        f" (default {default['claims_partly']}).",
-        "",
-    ]
-    for title, name, keys in SIDE_BY_SIDE:
-        d_dir, b_dir = h_root / DEFAULT_LEVEL, h_root / str(best["hypothesis"])
-        if not (d_dir / "tables" / f"{name}.csv").is_file():
-            continue
-        d = side_by_side(name, d_dir, paper_dir, keys)
-        b = side_by_side(name, b_dir, paper_dir, keys)
-        ours = [c for c in b.columns if c.endswith(" (ours)")]
-        d = d.rename(columns={c: c.replace(" (ours)", " (default)") for c in ours})
-        b = b[keys + ours].rename(columns={c: c.replace(" (ours)", " (best fit)") for c in ours})
-        table = d.merge(b, on=keys, how="outer")
-        order = keys + [
-            c
-            for base in (c.removesuffix(" (paper)") for c in d.columns if c.endswith(" (paper)"))
-            for c in (f"{base} (paper)", f"{base} (default)", f"{base} (best fit)")
-            if c in table.columns
-        ]
-        out += [f"### {title}: paper / default / best fit", "", _md_table(table[order]), ""]
-    return "\n".join(out)
-
-
-def report_html(
-    hyp: pd.DataFrame,
-    claims: pd.DataFrame,
-    best: pd.Series,
-    figures: Sequence[tuple[str | Path, str]],
-    bounds_csv: str | Path | None = None,
-) -> str:
-    """``forensics.html``: one self-contained page (figures embedded as PNG, no script, no link)
-    with the search's figures and tables, each with its caption."""
-    import base64
-    import html
-
-    def table(df: pd.DataFrame, caption: str) -> str:
-        body = df.to_html(index=False, border=0, escape=True, na_rep="-")
-        return body.replace("<thead>", f"<caption>{html.escape(caption)}</caption>\n<thead>", 1)
-
-    default = hyp[hyp["hypothesis"] == DEFAULT_LEVEL].iloc[0]
-    parts = [
-        "<!DOCTYPE html>",
-        '<html lang="en"><head><meta charset="utf-8"><title>Forensic reproduction</title>',
-        "<style>body{font-family:sans-serif;max-width:70em;margin:auto}table{border-collapse:collapse;"
-        "font-size:80%;margin:1em 0}td,th{border:1px solid #ccc;padding:2px 5px}caption{font-weight:bold;"
-        "text-align:left}figure img{max-width:100%}</style></head><body>",
-        "<h1>Forensic reproduction: what the search found</h1>",
-        f"<p>Best fit: <code>{html.escape(str(best['hypothesis']))}</code>, distance in total "
-        f"{float(best['distance_total']):.4f} (default {float(default['distance_total']):.4f}).</p>",
-    ]
-    for png, caption in figures:
-        data = base64.b64encode(Path(png).read_bytes()).decode()
-        parts.append(
-            f'<figure><img alt="{html.escape(caption)}" src="data:image/png;base64,{data}">'
-            f"<figcaption>{html.escape(caption)}</figcaption></figure>"
-        )
-    parts.append(table(hyp, "Every hypothesis: its overrides, distance to the paper per table and in total, claims."))
-    f = flips(claims)
-    parts.append(table(f, "Claim verdicts that differ from the default's, by hypothesis."))
-    if bounds_csv is not None and Path(bounds_csv).is_file():
-        b = pd.read_csv(bounds_csv, keep_default_na=False)
-        parts.append(table(b, "Physical-limit certificate: least time to first enter the band and to arrive at rest."))
-    parts.append("</body></html>")
-    return "\n".join(parts) + "\n"
