@@ -14,7 +14,6 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
-from scipy.optimize import fsolve
 
 __all__ = ["rk4_step", "hermite_simpson_midpoint", "hermite_simpson_residual", "hermite_simpson_step"]
 
@@ -77,6 +76,8 @@ def hermite_simpson_step(f: RHS, x: Vector, u: float, u_next: float, dt: float, 
     ndarray
         ``x_{k+1}``; raises ``RuntimeError`` if the nonlinear solve does not converge.
     """
+    from scipy.optimize import fsolve  # here, not at the top: a closed-loop run never needs it
+
     x = np.asarray(x, dtype=float)
     guess = rk4_step(f, x, 0.5 * (u + u_next), dt)
     sol, info, ier, msg = fsolve(

@@ -20,13 +20,14 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
-
-import pandas as pd
+from typing import TYPE_CHECKING, Any
 
 from hybridbalance.config import as_settings
 from hybridbalance.experiment import Case, is_recovered
 from hybridbalance.studies.cases import case_indices, load_run, run_and_save, write_table
+
+if TYPE_CHECKING:  # annotations only: pandas is imported where a table is built
+    import pandas as pd
 
 __all__ = [
     "angle_case",
@@ -96,12 +97,16 @@ def _rows(run_files: Sequence[tuple[str | Path, str | Path]], cfg) -> list[dict[
 
 def large_angle_table(run_files: Sequence[tuple[str | Path, str | Path]], cfg: Mapping[str, Any]) -> pd.DataFrame:
     """Table 5: indices per (initial angle, controller), sorted as the paper prints them."""
+    import pandas as pd
+
     df = pd.DataFrame(_rows(run_files, cfg))[TABLE5_COLUMNS]
     return df.sort_values(["initial_angle_deg", "controller"], kind="stable").reset_index(drop=True)
 
 
 def smc_table(run_files: Sequence[tuple[str | Path, str | Path]], cfg: Mapping[str, Any]) -> pd.DataFrame:
     """Table 6: the SMC's indices per initial angle, with maximum angle and tolerance band."""
+    import pandas as pd
+
     df = pd.DataFrame(_rows(run_files, cfg))
     return df[TABLE6_COLUMNS].sort_values("initial_angle_deg", kind="stable").reset_index(drop=True)
 
@@ -110,6 +115,8 @@ def recoverability_table(
     run_files: Sequence[tuple[str | Path, str | Path]], cfg: Mapping[str, Any], controllers: Sequence[str]
 ) -> pd.DataFrame:
     """Table 7: ``controller, initial_angle_deg, outcome`` ('stable'/'failed'), with the reason."""
+    import pandas as pd
+
     rows = []
     for r in _rows(run_files, cfg):
         stable = r["stable"]

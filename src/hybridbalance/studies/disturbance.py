@@ -20,15 +20,17 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from hybridbalance.config import as_settings
 from hybridbalance.experiment import Case
 from hybridbalance.metrics import settling_time
 from hybridbalance.studies.cases import load_run, run_and_save, write_table
+
+if TYPE_CHECKING:  # annotations only: pandas is imported where a table is built
+    import pandas as pd
 
 __all__ = [
     "disturbance_case",
@@ -80,6 +82,8 @@ def post_onset_peak(t: np.ndarray, theta: np.ndarray, onset: float) -> tuple[flo
 
 def pulse_table(run_files: Sequence[tuple[str | Path, str | Path]], cfg: Mapping[str, Any]) -> pd.DataFrame:
     """``pulse_force_N, peak_deviation_deg, time_of_peak_s, recovery_time_s, outcome``."""
+    import pandas as pd
+
     frac = as_settings(cfg).studies.pulse.recovery_band_fraction
     rows = []
     for csv_path, meta_path in run_files:
@@ -115,6 +119,8 @@ def step_table(run_files: Sequence[tuple[str | Path, str | Path]], cfg: Mapping[
     (``metrics.steady_state_fraction``, 10 %; the lean the controller settles to under the
     persistent force; signed).
     """
+    import pandas as pd
+
     from hybridbalance.metrics import steady_state_mask
 
     fraction = as_settings(cfg).metrics.steady_state_fraction

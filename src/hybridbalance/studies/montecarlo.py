@@ -60,16 +60,18 @@ import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from hybridbalance.config import as_settings
 from hybridbalance.experiment import Case, case_settings, is_recovered, run_case, run_indices
 from hybridbalance.metrics import NOT_SETTLED
 from hybridbalance.model import Parameters
 from hybridbalance.settings import MONTECARLO_VARIANTS, MonteCarloSettings
+
+if TYPE_CHECKING:  # annotations only: pandas is imported where a table is built
+    import pandas as pd
 
 __all__ = [
     "OccupantMassModel",
@@ -276,6 +278,8 @@ def run_chunk(cfg: Mapping[str, Any], chunk: int, out_csv: str | Path, log=sys.s
 
     Wall times go to ``log`` (they differ between identical runs; the CSV does not).
     """
+    import pandas as pd
+
     settings = as_settings(cfg).studies.montecarlo
     idx = chunk_indices(settings.n_samples, settings.n_chunks, chunk)
     rows: list[dict[str, Any]] = []
@@ -297,6 +301,8 @@ def run_chunk(cfg: Mapping[str, Any], chunk: int, out_csv: str | Path, log=sys.s
 
 
 def _mass_bins(df: pd.DataFrame, edges: Sequence[float]) -> list[tuple[str, pd.Series]]:
+    import pandas as pd
+
     out = [("all", pd.Series(True, index=df.index))]
     m = df["occupant_mass_kg"]
     for k, (lo, hi) in enumerate(zip(edges[:-1], edges[1:])):
@@ -321,6 +327,8 @@ def aggregate(
     controller: ``n_recovered, mean, sd, min, p05, p25, median, p75, p95, max`` ('none' if
     no run recovered).
     """
+    import pandas as pd
+
     settings = as_settings(cfg).studies.montecarlo
     df = pd.concat([pd.read_csv(p, keep_default_na=False) for p in chunk_csvs], ignore_index=True)
     df = df.sort_values(["sample", "controller"], kind="stable").reset_index(drop=True)

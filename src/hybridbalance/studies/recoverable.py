@@ -42,14 +42,16 @@ import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from hybridbalance.config import as_settings
 from hybridbalance.experiment import Case, is_recovered, run_case
 from hybridbalance.settings import RecoverableSettings
+
+if TYPE_CHECKING:  # annotations only: pandas is imported where a table is built
+    import pandas as pd
 
 __all__ = [
     "RecoverableSettings",
@@ -227,6 +229,8 @@ def run_monotonicity_check(cfg: Mapping[str, Any], out_csv: str | Path) -> pd.Da
     Columns: ``controller, u_max_Nm, initial_angle_deg, recovered, violations`` (the count of
     :func:`monotonicity_violations`, repeated on every row).
     """
+    import pandas as pd
+
     s = as_settings(cfg).studies.recoverable
     predicate = recovery_predicate(s.check_controller, s.check_u_max, cfg, s)
     angles = np.arange(s.check_step_deg, s.angle_max_deg + 1e-9, s.check_step_deg)
@@ -248,6 +252,8 @@ def run_monotonicity_check(cfg: Mapping[str, Any], out_csv: str | Path) -> pd.Da
 
 def combine_recoverable(job_jsons: Sequence[str | Path], out_csv: str | Path) -> pd.DataFrame:
     """Table ``recoverable_angle_vs_torque.csv`` from the per-job JSON rows (sorted by controller, u_max)."""
+    import pandas as pd
+
     rows = [json.loads(Path(p).read_text()) for p in job_jsons]
     df = pd.DataFrame(rows)[TABLE_COLUMNS].sort_values(["controller", "u_max_Nm"], kind="stable")
     Path(out_csv).parent.mkdir(parents=True, exist_ok=True)

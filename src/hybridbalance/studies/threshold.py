@@ -17,15 +17,17 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from hybridbalance.config import as_settings
 from hybridbalance.experiment import Case
 from hybridbalance.metrics import MetricSettings, five_index_cost
 from hybridbalance.studies.cases import FAILED, case_indices, load_run, run_and_save, write_table
+
+if TYPE_CHECKING:  # annotations only: pandas is imported where a table is built
+    import pandas as pd
 
 __all__ = [
     "threshold_case",
@@ -70,6 +72,8 @@ def run_threshold_case(
 
 def indices_table(run_files: Sequence[tuple[str | Path, str | Path]], settings: MetricSettings) -> pd.DataFrame:
     """Table 2: one row per saved hybrid run, ``threshold_rad`` + the five indices + ``outcome``."""
+    import pandas as pd
+
     rows = []
     for csv_path, meta_path in run_files:
         record, case = load_run(csv_path, meta_path)
@@ -80,6 +84,8 @@ def indices_table(run_files: Sequence[tuple[str | Path, str | Path]], settings: 
 
 def five_index_table(table2: pd.DataFrame, settings: MetricSettings) -> pd.DataFrame:
     """Table 3 from Table 2: ``J5`` per candidate (Eqs. 41-43) and the selected (minimum) one."""
+    import pandas as pd
+
     ok = (table2["outcome"] == "completed").to_numpy()
     cost: list[Any] = [FAILED] * len(table2)
     selected = [False] * len(table2)

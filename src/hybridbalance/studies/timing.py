@@ -19,13 +19,14 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
-
-import pandas as pd
+from typing import TYPE_CHECKING, Any
 
 from hybridbalance.config import as_settings
 from hybridbalance.experiment import Case
 from hybridbalance.studies.cases import load_run, run_and_save, write_table
+
+if TYPE_CHECKING:  # annotations only: pandas is imported where a table is built
+    import pandas as pd
 
 __all__ = ["timing_case", "run_timing_trial", "timing_table", "write_timing_table"]
 
@@ -54,6 +55,8 @@ def timing_table(runs: Mapping[str, Sequence[tuple[str | Path, str | Path]]]) ->
     ``runs`` maps 'nmpc' and 'hybrid' to their trials' saved files, in trial order. The last
     row (``trial = 'mean'``) holds the means; its ratio is mean(hybrid) / mean(nmpc).
     """
+    import pandas as pd
+
     cols: dict[str, list[Any]] = {}
     outcomes: list[set[str]] = []
     for name in ("nmpc", "hybrid"):
