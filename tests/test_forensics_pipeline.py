@@ -5,13 +5,14 @@ profile is accepted by the pipeline and the CLI, and a second run does nothing."
 from __future__ import annotations
 
 import json
+import shutil
 import subprocess
 import sys
 
 import pandas as pd
 import pytest
 import yaml
-from pipeline_helpers import TEST_CONFIG, copy_repository, snakemake
+from pipeline_helpers import TEST_CONFIG, shared_cold_run, snakemake
 
 from hybridbalance.forensics.families import hypotheses, load_families
 from hybridbalance.forensics.search import factorial, hypothesis_id
@@ -21,8 +22,14 @@ pytestmark = [pytest.mark.pipeline, pytest.mark.slow]
 
 @pytest.fixture(scope="module")
 def forensics(tmp_path_factory):
-    work = copy_repository(tmp_path_factory.mktemp("forensics"))
-    snakemake(["-c2", "forensics", "--configfile", TEST_CONFIG], cwd=work)
+    # The forensic report reads the default target's claims (results/report/claims.csv): start
+    # from a copy of the session's cold run of the test config (mtimes kept, so it is up to date)
+    # instead of rebuilding the default target here.
+    shared, _ = shared_cold_run(tmp_path_factory)
+    work = tmp_path_factory.mktemp("forensics") / "repo"
+    shutil.copytree(shared, work, symlinks=True)
+    r = snakemake(["-c2", "forensics", "--configfile", TEST_CONFIG], cwd=work, timeout=3600)
+    assert "rule reproduction_report" not in r.stdout + r.stderr  # the shared run's claims are reused
     return work
 
 
@@ -57,8 +64,10 @@ def test_every_claim_reason_cites_the_search_and_the_report_says_what_it_found(f
     assert claims["verdict"].tolist() == default["verdict"].tolist()
     for (_, c), (_, d) in zip(claims.iterrows(), default.iterrows()):
         assert c["reason"].startswith(d["reason"] + " Search"), c["claim_id"]
-    t5 = claims[claims["source"].str.contains("Table 5")]
-    assert len(t5) == 2 and t5["reason"].str.contains("Certificate (results/forensics/time_optimal_claims.csv)").all()
+    # the certificate speaks to the settling-time claims alone (in the test config claims 6 and 7 are
+    # not testable: its large-angle study has no 40 deg run; the sentence itself: tests/test_search.py)
+    cert = claims["reason"].str.contains("Certificate (results/forensics/time_optimal_claims.csv)", regex=False)
+    assert (cert == claims["source"].str.contains("Table 5|Table 6")).all()
     text = (forensics / "paper_figures/forensics.md").read_text()
     for section in (
         "## Claims: the hypotheses that change a verdict",

@@ -160,8 +160,7 @@ def _run_simulate(args: argparse.Namespace) -> int:
     )
     rec = run_case(case, settings)
     if args.out is not None:
-        args.out.parent.mkdir(parents=True, exist_ok=True)
-        rec.to_frame().to_csv(args.out, index=False, float_format="%.17g")
+        rec.save(args.out)
     summary: dict[str, Any] = {
         "controller": args.controller,
         "plant": args.plant,

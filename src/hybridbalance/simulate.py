@@ -61,10 +61,9 @@ class RunRecord:
     def failed(self) -> bool:
         return self.outcome != "completed"
 
-    def to_frame(self):
-        import pandas as pd
-
-        data = {
+    def columns(self) -> dict[str, Any]:
+        """The trajectory's columns in file order: :data:`TRAJECTORY_COLUMNS`, then ``extra``."""
+        data: dict[str, Any] = {
             "t": self.t,
             "y": self.x[:, 0],
             "theta": self.x[:, 1],
@@ -74,15 +73,25 @@ class RunRecord:
             "mode": self.mode,
             "force": self.force,
         }
-        for k, v in self.extra.items():
-            data[k] = v
-        return pd.DataFrame(data)
+        data.update(self.extra)
+        return data
 
     def save(self, csv_path: str | Path, meta_path: str | Path | None = None, meta: dict | None = None) -> None:
-        """Write the trajectory as CSV (round-trip exact floats) and outcome/statistics as JSON."""
+        """Write the trajectory as CSV (round-trip exact floats) and outcome/statistics as JSON.
+
+        The CSV is what pandas' ``to_csv(index=False, float_format="%.17g")`` writes (floats as
+        ``%.17g``, NaN as an empty cell), written with the csv module so that a run never imports
+        pandas (``tests/test_simulate.py`` compares the two byte for byte)."""
+        import csv
+
         csv_path = Path(csv_path)
         csv_path.parent.mkdir(parents=True, exist_ok=True)
-        self.to_frame().to_csv(csv_path, index=False, float_format="%.17g")
+        cols = self.columns()
+        cells = [_csv_cells(v) for v in cols.values()]
+        with open(csv_path, "w", newline="") as fh:
+            w = csv.writer(fh, lineterminator="\n")
+            w.writerow(cols)
+            w.writerows(zip(*cells))
         if meta_path is not None:
             payload = {
                 "outcome": self.outcome,
@@ -99,17 +108,28 @@ class RunRecord:
         df = pd.read_csv(csv_path, keep_default_na=False)
         meta = json.loads(Path(meta_path).read_text()) if meta_path else {"outcome": "completed"}
         known = set(TRAJECTORY_COLUMNS)
+
+        def num(c: str) -> np.ndarray:  # an empty cell is the NaN save() wrote; "mode" keeps its text
+            return pd.to_numeric(df[c].replace("", np.nan)).to_numpy(float)
+
         return cls(
-            t=df["t"].to_numpy(float),
-            x=df[["y", "theta", "ydot", "thetadot"]].to_numpy(float),
-            u=df["u"].to_numpy(float),
+            t=num("t"),
+            x=np.column_stack([num(c) for c in ("y", "theta", "ydot", "thetadot")]).reshape(len(df), 4),
+            u=num("u"),
             mode=df["mode"].astype(str).tolist(),
-            force=df["force"].to_numpy(float) if "force" in df else np.zeros(len(df)),
+            force=num("force") if "force" in df else np.zeros(len(df)),
             outcome=meta.get("outcome", "completed"),
             failure_reason=meta.get("failure_reason", ""),
             statistics=meta.get("statistics", {}),
-            extra={c: df[c].to_numpy(float) for c in df.columns if c not in known},
+            extra={c: num(c) for c in df.columns if c not in known},
         )
+
+
+def _csv_cells(values) -> list[str]:
+    a = np.asarray(values)
+    if a.dtype.kind == "f":
+        return ["" if v != v else "%.17g" % v for v in a.tolist()]
+    return [str(v) for v in a.tolist()]
 
 
 def _json_default(o):

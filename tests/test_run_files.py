@@ -1,0 +1,67 @@
+"""A run's trajectory file: RunRecord.save writes with the csv module (a run never imports pandas)
+exactly what pandas' ``to_csv(index=False, float_format="%.17g")`` writes, and reads back
+exactly; and a closed-loop job's imports stay free of pandas, SciPy's optimisers, matplotlib and
+python-control."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from hybridbalance.simulate import RunRecord
+
+SPECIAL = [0.0, -0.0, 1.0, -2.5, 1e-300, 5e-324, 1.7976931348623157e308, np.nan, np.inf, -np.inf, 0.1 + 0.2]
+
+
+def _record(rng: np.random.Generator, n: int, modes: list[str]) -> RunRecord:
+    x = rng.normal(scale=10.0 ** rng.integers(-12, 12), size=(n, 4))
+    x.flat[rng.integers(0, x.size, size=min(6, x.size))] = rng.choice(SPECIAL, size=min(6, x.size))
+    return RunRecord(
+        t=np.arange(n) * 0.02,
+        x=x,
+        u=rng.choice(SPECIAL, size=n),
+        mode=[modes[i % len(modes)] for i in range(n)],
+        force=rng.normal(size=n),
+        outcome="completed",
+        extra={"slip": rng.random(n) < 0.5, "count": rng.integers(-3, 3, size=n), "rate": rng.normal(size=n)},
+    )
+
+
+def _pandas_csv(rec: RunRecord) -> str:
+    return pd.DataFrame(rec.columns()).to_csv(index=False, float_format="%.17g")
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_save_writes_what_pandas_writes_and_reads_back_exactly(tmp_path, seed):
+    rng = np.random.default_rng(seed)
+    rec = _record(rng, int(rng.integers(1, 40)), ["lqr", "nmpc", 'a "quoted", mode', ""])
+    rec.save(tmp_path / "run.csv", tmp_path / "run.json")
+    assert (tmp_path / "run.csv").read_text() == _pandas_csv(rec)
+    back = RunRecord.load(tmp_path / "run.csv", tmp_path / "run.json")
+    np.testing.assert_array_equal(back.x, rec.x)  # NaN == NaN here, signed zeros and infinities kept
+    assert np.array_equal(np.signbit(back.x), np.signbit(rec.x))
+    np.testing.assert_array_equal(back.u, rec.u)
+    assert back.mode == rec.mode
+    np.testing.assert_array_equal(back.extra["rate"], rec.extra["rate"])
+
+
+def test_a_closed_loop_run_job_imports_no_table_or_plotting_library(tmp_path):
+    code = f"""
+import sys
+from hybridbalance.config import load_config
+from hybridbalance.forensics.runs import run_case
+cfg = load_config("config/test/config.yaml")
+run_case("angle", {{"controller": "hybrid", "angle": 35.0, "duration": 0.2}}, cfg,
+         r"{tmp_path}/a.csv", r"{tmp_path}/a.json")
+heavy = [m for m in ("pandas", "scipy.optimize", "matplotlib", "control") if m in sys.modules]
+print(" ".join(heavy))
+"""
+    from pipeline_helpers import REPO
+
+    r = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True, check=True)
+    assert r.stdout.strip() == "", r.stdout
+    assert (tmp_path / "a.csv").is_file()
