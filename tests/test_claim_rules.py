@@ -80,6 +80,16 @@ def test_claim1_mismatch_grows_sharper_outside(tmp_path, repo, table, verdict):
     assert f"growth per rad {table['increase_per_rad'][1]:.2f} -> {table['increase_per_rad'][2]:.2f}" in c["our_value"]
 
 
+@pytest.mark.parametrize("inside, says", [((True, True, True), "true"), ((False, False, False), "false")])
+def test_claim1_without_a_range_on_each_side_of_the_interval_is_not_testable(tmp_path, repo, inside, says):
+    c = _claim(tmp_path, repo, 1, fig3_linearisation_error=_linearisation([0.01, 0.1, 1.0], [1, 2, 10], inside))
+    assert c["verdict"] == "not testable"
+    assert c["reason"] == (
+        "output missing: fig3_linearisation_error: the claim compares the ranges inside the search interval with "
+        f"those outside it; in_search_interval is {says} in every row"
+    )
+
+
 def test_claim1_without_a_range_outside_the_search_interval_is_not_testable(tmp_path, repo):
     table = _linearisation([0.01, 0.1, 1.0], [1, 2, 10], inside=(True, True, True))
     assert _claim(tmp_path, repo, 1, fig3_linearisation_error=table)["verdict"] == "not testable"
@@ -700,6 +710,20 @@ def test_claim8_torque_sweep_says_where_the_pattern_holds(tmp_path, repo, smc, h
         "Outcomes differ at smc 40 deg (stable, paper failed); smc 45 deg (stable, paper failed). "
         f"{BOUND}{SMC_DESIGN} " + SWEEP.format(*(f"{v:.1f}" for pair in zip(smc, hybrid) for v in pair)) + says
     )
+
+
+def test_claim8_torque_sweep_quotes_a_text_cell_and_a_missing_row_as_such(tmp_path, repo):
+    sweep = [
+        {"controller": "smc", "u_max_Nm": 40.0, "recoverable_angle_deg": "below the bracket"},
+        {"controller": "hybrid", "u_max_Nm": 40.0, "recoverable_angle_deg": 40.0},
+        {"controller": "smc", "u_max_Nm": 80.0, "recoverable_angle_deg": 38.0},
+    ]
+    t7 = _table7(repo, smc_40="stable", smc_45="stable")
+    c = _claim(tmp_path, repo, 8, table7_recoverability=t7, recoverable_angle_vs_torque=sweep)
+    assert (
+        "(40 N m: SMC below the bracket, hybrid 40.0 deg; 80 N m: SMC 38.0, hybrid no row deg): no swept torque "
+        f"bound gives {PATTERN}." in c["reason"]
+    ), c["reason"]
 
 
 # --------------------------------------------------------------------- claim 9: pulse disturbances (Fig. A1)

@@ -721,6 +721,15 @@ def test_side_by_side_keeps_the_cells_as_printed(tmp_path):
     }
 
 
+def test_side_by_side_orders_numeric_keys_by_value(tmp_path):
+    paper = tmp_path / "paper"
+    _csv(paper / "step_disturbance.csv", {"step_force_N": ["10", "5", "20"], "peak": ["1", "2", "3"]})
+    res = _tables(tmp_path, step_disturbance={"step_force_N": [5, 100, 10, 20], "peak": [2.5, 9, 1.5, 3.5]})
+    merged = side_by_side("step_disturbance", res, paper, ["step_force_N"])
+    assert merged["step_force_N"].tolist() == ["5", "10", "20", "100"]
+    assert merged["peak (ours)"].tolist() == ["2.5", "1.5", "3.5", "9.0"]
+
+
 def test_report_without_an_audit_ends_with_the_errata(tmp_path, repo):
     from hybridbalance.errata import errata_table
 

@@ -157,6 +157,11 @@ def _c1(inp: _Inputs) -> Claim:
     growth = df["increase_per_rad"].astype(float).to_numpy()
     monotone = bool(np.all(np.diff(e) > 0))
     outside = ~df["in_search_interval"].astype(str).str.lower().eq("true").to_numpy()
+    if outside.all() or not outside.any():
+        raise LookupError(
+            "fig3_linearisation_error: the claim compares the ranges inside the search interval with those "
+            f"outside it; in_search_interval is {'false' if outside.all() else 'true'} in every row"
+        )
     sharper = bool(outside.any() and growth[outside].min() > growth[~outside].max())
     ours = (
         f"max |error| {e[0]:.2e} ... {e[~outside][-1]:.3f} rad/s^2 inside, {e[outside][0]:.3f} at "
@@ -464,7 +469,8 @@ def _c8(inp: _Inputs) -> Claim:
     )
     try:  # the recoverable-angle-vs-torque study says whether any bound gives the paper's pattern
         rec = inp.table("recoverable_angle_vs_torque")
-        ang = {(r["controller"], float(r["u_max_Nm"])): _num(r["recoverable_angle_deg"]) for _, r in rec.iterrows()}
+        cell = {(r["controller"], float(r["u_max_Nm"])): r["recoverable_angle_deg"] for _, r in rec.iterrows()}
+        ang = {k: _num(v) for k, v in cell.items()}
         bounds = sorted({u for _, u in ang})
         pattern = [
             u
@@ -477,7 +483,8 @@ def _c8(inp: _Inputs) -> Claim:
             for seq in ([ang.get((c, u)) for u in bounds] for c in ("smc", "hybrid"))
         )
         summary = "; ".join(
-            f"{u:g} N m: SMC {_fmt(ang.get(('smc', u)), 1)}, hybrid {_fmt(ang.get(('hybrid', u)), 1)} deg"
+            f"{u:g} N m: SMC {_fmt(cell.get(('smc', u), 'no row'), 1)}, hybrid "
+            f"{_fmt(cell.get(('hybrid', u), 'no row'), 1)} deg"
             for u in bounds
         )
         reason += f" Largest recoverable angle by bisection ({summary}): " + (
@@ -863,7 +870,12 @@ def side_by_side(name: str, results: Path, paper: Path, keys: list[str]) -> pd.D
         how="outer",
         suffixes=(" (paper)", " (ours)"),
     )
-    return merged
+
+    def by_value(col: pd.Series) -> pd.Series:  # the keys are text, and "10" < "5" as text
+        f = pd.to_numeric(col, errors="coerce")
+        return f if f.notna().all() else col
+
+    return merged.sort_values(keys, key=by_value, kind="stable").reset_index(drop=True)
 
 
 def _md_table(df: pd.DataFrame) -> str:

@@ -128,7 +128,7 @@ class RunRecord:
 def _csv_cells(values) -> list[str]:
     a = np.asarray(values)
     if a.dtype.kind == "f":
-        return ["" if v != v else "%.17g" % v for v in a.tolist()]
+        return ["" if v != v else f"{v:.17g}" for v in a.tolist()]
     return [str(v) for v in a.tolist()]
 
 
