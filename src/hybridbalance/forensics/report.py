@@ -169,7 +169,7 @@ def report_text(
         f"{len(one) - 1} one-factor hypotheses over {one['family'].nunique() - 1} families, "
         f"{(hyp['stage'] == 'factorial').sum()} combined in stage two (`results/forensics/hypotheses.csv`). "
         "Distances to the paper (`hybridbalance.forensics.distance`; 0 = every cell as printed) are over the "
-        f"tables the search rebuilds ({', '.join(c.removeprefix('distance_') for c in dist_cols[:-1])}); "
+        f"tables the search rebuilds ({', '.join(c.removeprefix('distance_') for c in dist_cols if c != 'distance_total')}); "
         f"not rebuilt: {default['tables_not_recomputed'] or 'none'}.",
         "",
         "## Hypotheses, closest to the paper first",

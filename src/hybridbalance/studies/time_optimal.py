@@ -30,6 +30,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
+from hybridbalance.discretisation import rk4_step
 from hybridbalance.model import ModelOptions, Parameters, casadi_dynamics
 from hybridbalance.settings import Settings, TimeOptimalSettings
 
@@ -79,11 +80,7 @@ def _problem(
     x, u, h = ca.SX.sym("x", 4), ca.SX.sym("u"), ca.SX.sym("h")
     xe = x
     for _ in range(settings.rk4_substeps):
-        k1 = f(xe, u)
-        k2 = f(xe + h / 2 * k1, u)
-        k3 = f(xe + h / 2 * k2, u)
-        k4 = f(xe + h * k3, u)
-        xe = xe + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        xe = rk4_step(f, xe, u, h)
     step = ca.Function("interval", [x, u, h], [xe]).map(intervals)
     opti = ca.Opti()
     X = opti.variable(4, intervals + 1)
