@@ -162,6 +162,7 @@ def report_text(
 
     default = hyp[hyp["hypothesis"] == DEFAULT_LEVEL].iloc[0]
     dist_cols = [c for c in hyp.columns if c.startswith("distance_") and (hyp[c] != NOT_COMPUTED).any()]
+    tables = [c.removeprefix("distance_") for c in dist_cols if c != "distance_total"]
     one = hyp[hyp["stage"] == "one factor"]
     out = [
         "# Forensic reproduction: what the search found",
@@ -169,7 +170,7 @@ def report_text(
         f"{len(one) - 1} one-factor hypotheses over {one['family'].nunique() - 1} families, "
         f"{(hyp['stage'] == 'factorial').sum()} combined in stage two (`results/forensics/hypotheses.csv`). "
         "Distances to the paper (`hybridbalance.forensics.distance`; 0 = every cell as printed) are over the "
-        f"tables the search rebuilds ({', '.join(c.removeprefix('distance_') for c in dist_cols if c != 'distance_total')}); "
+        f"tables the search rebuilds ({', '.join(tables)}); "
         f"not rebuilt: {default['tables_not_recomputed'] or 'none'}.",
         "",
         "## Hypotheses, closest to the paper first",
