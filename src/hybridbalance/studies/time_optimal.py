@@ -110,7 +110,8 @@ def _terminal(opti, X, theta0: float, kind: Kind, band_fraction: float) -> None:
         raise ValueError(f"unknown kind {kind!r}; expected one of {KINDS}")
 
 
-def _solve(opti) -> str:
+def _solve(opti, value, U) -> TimeOptimal:
+    """Solve ``opti``; the optimum of the variable ``value`` and the plan ``U``, or the status alone."""
     opti.solver(
         "ipopt",
         {"print_time": False, "expand": True},
@@ -120,7 +121,10 @@ def _solve(opti) -> str:
         opti.solve()
     except RuntimeError:
         pass
-    return opti.stats()["return_status"]
+    status = opti.stats()["return_status"]
+    if status not in _SOLVED:
+        return TimeOptimal(None, status)
+    return TimeOptimal(float(opti.debug.value(value)), status, tuple(float(v) for v in opti.debug.value(U).ravel()))
 
 
 _SOLVED = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
@@ -139,10 +143,7 @@ def minimum_time(
     _terminal(opti, X, theta0, kind, settings.metrics.tolerance_fraction)
     opti.minimize(T)
     opti.set_initial(T, 1.0)
-    status = _solve(opti)
-    if status not in _SOLVED:
-        return TimeOptimal(None, status)
-    return TimeOptimal(float(opti.debug.value(T)), status, tuple(float(v) for v in opti.debug.value(U).ravel()))
+    return _solve(opti, T, U)
 
 
 def smallest_u_max(claimed_s: float, theta0_deg: float, settings: Settings) -> TimeOptimal:
@@ -159,10 +160,7 @@ def smallest_u_max(claimed_s: float, theta0_deg: float, settings: Settings) -> T
     # a long claim needs no long plan: start from a short one (the least U is reached early)
     opti.set_initial(T, min(claimed_s, 1.0))
     opti.set_initial(bound, 80.0)
-    status = _solve(opti)
-    if status not in _SOLVED:
-        return TimeOptimal(None, status)
-    return TimeOptimal(float(opti.debug.value(bound)), status, tuple(float(v) for v in opti.debug.value(U).ravel()))
+    return _solve(opti, bound, U)
 
 
 def bound_row(theta0_deg: float, u_max: float, cfg: Settings | Mapping[str, Any] | None = None) -> dict[str, Any]:
