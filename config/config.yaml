@@ -164,7 +164,7 @@ studies:
   forensics:         # ForensicsSettings: the hypothesis search (target `forensics`)
     families: config/forensics/families.yaml
     groups: [large_angle, smc, step]  # Tables 5-7 and the step numbers; all groups: profiles/forensics_full.yaml
-    factorial_families: 3   # stage two: 2^3 - 1 - 3 = 4 combined hypotheses
+    factorial_families: 2   # stage two: 2^2 - 1 - 2 = 1 combined hypothesis; forensics_full: 4
     paper_fit: config/profiles/paper_fit.yaml
   montecarlo:        # MonteCarloSettings: occupant mass, friction, sensor noise, pulse
     n_samples: 40

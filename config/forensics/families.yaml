@@ -4,20 +4,21 @@
 # why the paper leaves it open. Every level is validated against the config schema and the
 # settings checks when the file is loaded (the error names the family, the level and the key).
 # Binary assumptions (the midpoint form, the input inside an interval) have one alternative only.
+# Numeric assumptions have two levels, the ends of the plausible range, so that the default size of
+# the search fits its 15 min budget on 2 cores (every level costs about 19 runs); add levels here
+# for a cluster run.
 
 families:
   u_max:
     reason: "Eq. 40 names the torque bound but the paper never gives its value (ours: 80 N m)."
     levels:
       "40": {simulation: {u_max: 40.0}}
-      "120": {simulation: {u_max: 120.0}}
       "1000 (unbounded)": {simulation: {u_max: 1000.0}}
 
   sample_time:
     reason: "The control period is not stated (ours: 20 ms)."
     levels:
       "5 ms": {simulation: {sample_time: 0.005}}
-      "10 ms": {simulation: {sample_time: 0.01}}
       "50 ms": {simulation: {sample_time: 0.05}}
 
   reaction_torque:
@@ -35,7 +36,6 @@ families:
     reason: "N_p is not stated (ours: 50 samples)."
     levels:
       "30": {nmpc: {horizon: 30}}
-      "40": {nmpc: {horizon: 40}}
       "80": {nmpc: {horizon: 80}}
 
   solve_quality:

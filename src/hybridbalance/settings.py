@@ -807,14 +807,15 @@ class ForensicsSettings:
     groups: tuple[str, ...] = ("large_angle", "smc", "step")
     """The groups of runs every hypothesis recomputes, among ``threshold`` (Tables 2-3),
     ``large_angle`` (Table 5), ``smc`` (Tables 6-7), ``pulse``, ``step`` and ``friction``
-    (Table 8). The default, the settling-time and disturbance tables where the reproduction
-    fails most, is what fits the 15 min budget on 2 cores (about 400 runs with stage two); every
-    group is ``config/profiles/forensics_full.yaml``. Table 4 (about 50 runs per hypothesis) is
-    not among the choices. A table not rebuilt has distance 'not computed'; the total is the mean
-    over the tables rebuilt, the same set for every hypothesis."""
-    factorial_families: int = 3
+    (Table 8). The default: the settling-time and disturbance tables where the reproduction
+    fails most, about 19 runs per hypothesis (the budget: README, "Forensic reproduction");
+    every group is ``config/profiles/forensics_full.yaml``. Table 4 (about 50 runs per
+    hypothesis) is not among the choices. A table not rebuilt has distance 'not computed'; the
+    total is the mean over the tables rebuilt, the same set for every hypothesis."""
+    factorial_families: int = 2
     """Families of stage two (-): the full factorial over the default and the best level of the
-    families whose best level lowers the total distance most; 3 gives 4 combined hypotheses."""
+    families whose best level lowers the total distance most; ``k`` gives ``2**k - 1 - k``
+    combined hypotheses (2: one, the pair; each costs about 19 runs)."""
     paper_fit: str = "config/profiles/paper_fit.yaml"
     """Where the best-fitting assumption set is written, as a config override file."""
 

@@ -412,7 +412,7 @@ properties:
         properties:
           families: {type: string, minLength: 1, description: "Hypothesis families file, relative to the working directory (-).", default: config/forensics/families.yaml}
           groups: {type: array, minItems: 1, uniqueItems: true, items: {type: string, enum: [threshold, large_angle, smc, pulse, step, friction]}, description: "Groups of runs every hypothesis recomputes (-).", default: [large_angle, smc, step]}
-          factorial_families: {type: integer, minimum: 0, maximum: 6, description: "Families combined in the stage-two factorial (-).", default: 3}
+          factorial_families: {type: integer, minimum: 0, maximum: 6, description: "Families combined in the stage-two factorial (-).", default: 2}
           paper_fit: {type: string, minLength: 1, description: "Output path of the best-fit override file (-).", default: config/profiles/paper_fit.yaml}
       friction:
         description: "Flat-ground friction study, Sect. 4.3.6, Table 8 / Fig. C1 (hybridbalance.studies.friction), on the contact plant."
