@@ -233,6 +233,8 @@ def test_forensic_reasons_cite_the_search_and_the_certificate_and_nothing_else()
         summary("a--1", "a", "1", 0.8, 0.9, ["reproduced", "reproduced", NOT_RECOMPUTED]),
         summary("b--x", "b", "x", 0.9, 1.1, ["not reproduced", "reproduced", NOT_RECOMPUTED]),
         summary("b--y", "b", "y", 0.9, 1.1, ["partly", NOT_RECOMPUTED, NOT_RECOMPUTED]),
+        # a combination is no family of its own
+        summary("a--1+b--x", "a+b", "1+x", 0.9, 1.1, ["partly", NOT_RECOMPUTED, NOT_RECOMPUTED], stage="factorial"),
     ]
     _, sens = collect(s)
     claims = _claims_table(["partly", "reproduced", "not reproduced"], {1: "Table 5 / Sect. 4.3.3"})
@@ -246,8 +248,8 @@ def test_forensic_reasons_cite_the_search_and_the_certificate_and_nothing_else()
     )
     out = forensic_claims(claims, sens, cert, 80.0)
     assert out["reason"][0] == (
-        "measured 1. Search (3 hypotheses over 2 families, results/forensics/claim_sensitivity.csv): the verdict "
-        "changes under a = 1 (reproduced); b = x (not reproduced) and stays partly under the other 1. Reproduced "
+        "measured 1. Search (4 hypotheses over 2 families, results/forensics/claim_sensitivity.csv): the verdict "
+        "changes under a = 1 (reproduced); b = x (not reproduced) and stays partly under the other 2. Reproduced "
         "under: a = 1. Certificate (results/forensics/time_optimal_claims.csv): at u_max = 80 N m, 2 of 2 settling "
         "times the paper claims in Table 5 are no shorter than the least time to first enter the band, so the "
         "torque bound alone does not rule them out. The smallest u_max under which each is feasible: 35.7 to 42.7 "

@@ -63,7 +63,7 @@ def _search_sentence(claims: pd.DataFrame, cid: int) -> str:
             "not among them (hypotheses.csv: tables_not_recomputed)."
         )
     others = rec[rec["hypothesis"] != DEFAULT_LEVEL]
-    n, k = len(others), others["family"].nunique()
+    n, k = len(others), len({f for fam in others["family"] for f in str(fam).split("+")})
     text = f"Search ({n} hypotheses over {k} families, results/forensics/claim_sensitivity.csv): "
     changed = others[others["verdict"] != dv.iloc[0]]
     if changed.empty:
