@@ -24,19 +24,26 @@ def repo() -> Path:
     return REPO
 
 
+_CACHE_CLEARED_FOR: dict[str, str | None] = {"mutant": None}
+
+
 @pytest.fixture(autouse=True)
-def _nmpc_solvers_built_by_each_test_under_mutmut():
-    """Under mutmut, every test builds its own NMPC solvers (the module caches them by problem).
+def _nmpc_solvers_built_by_the_mutant_under_test():
+    """Under mutmut, NMPC solvers are built by the code under test (the module caches them by problem).
 
     mutmut runs each mutant's tests in a fork of a process that has already run the tests, so
     the fork would inherit solvers built by the unmutated transcription and never run the
     mutated one (measured: all 66 mutants of ``_Transcription.__init__`` tried, ``N = None``
-    among them, survived). And its stats run maps each test to the functions it calls: a test
-    reusing a solver an earlier test built is not mapped to the transcription, so it never runs
-    against its mutants (measured: a broken warm-start shift survived although
+    among them, survived): the cache is emptied at the first test of every mutant, and the
+    later tests of that mutant reuse what the mutated code built. In mutmut's stats run every
+    test builds its own solvers: it maps each test to the functions it calls, and a test
+    reusing a solver an earlier test built would not be mapped to the transcription, so it
+    would never run against its mutants (measured: a broken warm-start shift survived although
     ``test_warm_start_shift_moves_every_stage_one_sample_forward`` fails on it). mutmut sets
-    ``MUTANT_UNDER_TEST``; in a plain run the solvers stay cached across tests.
+    ``MUTANT_UNDER_TEST`` (``stats`` in the stats run); in a plain run the solvers stay cached.
     """
+    mutant = os.environ.get("MUTANT_UNDER_TEST")
     nmpc = sys.modules.get("hybridbalance.controllers.nmpc")
-    if os.environ.get("MUTANT_UNDER_TEST") and nmpc is not None:
+    if mutant and nmpc is not None and (mutant == "stats" or mutant != _CACHE_CLEARED_FOR["mutant"]):
         nmpc._CACHE.clear()
+    _CACHE_CLEARED_FOR["mutant"] = mutant

@@ -260,6 +260,14 @@ def test_u_max_must_agree_to_rounding():
     HybridController(Recording("lqr", u_max=80.0), Recording("nmpc", u_max=80.0))
 
 
+def test_u_max_rounding_allowed_is_1e_12_inclusive():
+    # 2e-12 - 1e-12 is exactly 1e-12 in floating point (Sterbenz); 1e-12 more is rejected
+    assert 2e-12 - 1e-12 == 1e-12
+    HybridController(Recording("lqr", u_max=1e-12), Recording("nmpc", u_max=2e-12))
+    with pytest.raises(ValueError, match="u_max"):
+        HybridController(Recording("lqr", u_max=1e-12), Recording("nmpc", u_max=3e-12))
+
+
 class Counting(Recording):
     """A sub-controller whose statistics hold a counter named like the hybrid's own."""
 

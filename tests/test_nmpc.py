@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import replace
 
 import casadi as ca
@@ -279,6 +280,46 @@ def test_jit_build_writes_nothing_into_the_working_directory(tmp_path, monkeypat
     assert list(scratch.iterdir()) == [] and list(work.iterdir()) == []
 
 
+class _StopBuild(Exception):
+    pass
+
+
+def _nlpsol_call(monkeypatch, settings):
+    """What the transcription hands to ``casadi.nlpsol`` (name, plugin, options, working
+    directory), recorded by a stand-in that stops the build before anything is compiled."""
+    seen = {}
+
+    def record(name, plugin, nlp, opts):
+        seen.update(name=name, plugin=plugin, opts=opts, cwd=os.getcwd())
+        raise _StopBuild
+
+    monkeypatch.setattr(ca, "nlpsol", record)
+    with pytest.raises(_StopBuild):
+        NMPCController(P, UMAX, DT, settings)
+    monkeypatch.undo()
+    return seen
+
+
+def test_jit_build_is_asked_of_gcc_in_the_temporary_directory_without_compiling(tmp_path, monkeypatch):
+    """The JIT options the slow test above builds with (it shows they compile and clean up),
+    checked here without a compiler: CasADi's 'shell' compiler calling gcc -O2 quietly, the
+    library in the temporary directory, and the build run from inside that directory (where
+    CasADi also writes its C source)."""
+    import tempfile
+
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    here = os.getcwd()
+    seen = _nlpsol_call(monkeypatch, replace(FAST, horizon=2, jit=True))
+    assert seen["plugin"] == "sqpmethod"
+    opts = seen["opts"]
+    assert opts["jit"] is True and opts["compiler"] == "shell"
+    jit = {"compiler": "gcc", "flags": ["-O2"], "verbose": False, "directory": f"{tmp_path}{os.sep}"}
+    assert opts["jit_options"] == jit
+    assert seen["cwd"] == str(tmp_path) and os.getcwd() == here
+    plain = _nlpsol_call(monkeypatch, replace(FAST, horizon=2))
+    assert "jit" not in plain["opts"] and "jit_options" not in plain["opts"] and plain["cwd"] == here
+
+
 # ---------------------------------------------------------------- configuration reaches the solver
 @pytest.mark.parametrize(
     "kw",
@@ -407,3 +448,111 @@ def test_zoh_with_the_as_printed_midpoint_plans_with_eq46_as_printed():
         res = lambda xn, k=k: hermite_simpson_residual(f, X[k], U[k], U[k], xn, DT, midpoint="as_printed")  # noqa: E731
         assert np.allclose(fsolve(res, X[k + 1], xtol=1e-13), X[k + 1], atol=1e-7)
     assert not np.allclose(hermite_simpson_step(f, X[0], U[0], U[0], DT), X[1], atol=1e-7)
+
+
+def _lqr_rollout(x, N):
+    """The cold-start guess written out: the saturated LQR applied at each node, the state
+    advanced by classical RK4 of the NumPy model over one sample."""
+    K, h = lqr_gain(P), DT
+    f = lambda x, u: dynamics(x, u, P)  # noqa: E731
+    X, U = [np.asarray(x, float)], []
+    for _ in range(N):
+        u = float(np.clip(-(K @ X[-1]).item(), -UMAX, UMAX))
+        k1 = f(X[-1], u)
+        k2 = f(X[-1] + h / 2 * k1, u)
+        k3 = f(X[-1] + h / 2 * k2, u)
+        k4 = f(X[-1] + h * k3, u)
+        X.append(X[-1] + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4))
+        U.append(u)
+    return np.array(X), np.array(U)
+
+
+def test_cold_start_guess_is_the_saturated_lqr_rollout_of_the_prediction_model():
+    c = NMPCController(P, UMAX, DT, FAST)
+    pr = c.problem
+    w = c._rollout_guess(x0(10))
+    X, U = _lqr_rollout(x0(10), 20)
+    assert np.allclose([w[idx] for idx in pr.x_index], X, rtol=1e-12, atol=1e-12)
+    assert np.allclose(w[pr.u_index], U, rtol=1e-12, atol=0.0)
+    assert np.all(np.abs(U) < UMAX) and abs(U[0]) > 1.0  # an unsaturated, nonzero law
+
+
+def test_cold_start_guess_holds_the_last_state_where_the_rollout_passes_pi():
+    """From theta = 3 rad turning at 10 rad/s, one sample takes theta past pi whatever the
+    torque: every node of the guess is then the initial state, every input sat(-K x0)."""
+    c = NMPCController(P, UMAX, DT, FAST)
+    pr = c.problem
+    x = np.array([0.0, 3.0, 0.0, 10.0])
+    X, _ = _lqr_rollout(x, 1)
+    assert X[1][1] > math.pi and abs(X[1][2]) < math.pi  # past pi in theta, not in ydot
+    w = c._rollout_guess(x)
+    assert np.array_equal(np.array([w[idx] for idx in pr.x_index]), np.tile(x, (21, 1)))
+    assert np.array_equal(w[pr.u_index], np.full(20, float(np.clip(-(lqr_gain(P) @ x).item(), -UMAX, UMAX))))
+
+
+@pytest.mark.parametrize("guess", ["lqr_rollout", "zeros"])
+def test_a_cold_start_solves_from_the_guess_with_zero_multipliers(guess):
+    """The first solve is the NLP solver called directly (bounds of Eq. 40 written out here)
+    from the configured guess (the rollout checked above) with zero multipliers: the same
+    iterate bit for bit and the same iteration count. From 30 deg the guesses take 4 and 5
+    SQP iterations, and a unit multiplier guess on the bounds 7 (measured)."""
+    c = NMPCController(P, UMAX, DT, replace(FAST, initial_guess=guess))
+    pr = c.problem
+    x = x0(30)
+    u, info = c.make_step(0.0, x)
+    w0 = c._rollout_guess(x) if guess == "lqr_rollout" else np.zeros(pr.nw)
+    lbx, ubx = np.full(pr.nw, -np.inf), np.full(pr.nw, np.inf)
+    lbx[pr.u_index], ubx[pr.u_index] = -UMAX, UMAX
+    sol = pr.solver(x0=w0, p=x, lbx=lbx, ubx=ubx, lbg=0.0, ubg=0.0, lam_x0=0.0, lam_g0=0.0)
+    assert info.iterations == pr.solver.stats()["iter_count"] == {"lqr_rollout": 4, "zeros": 5}[guess]
+    assert np.array_equal(np.asarray(sol["x"]).ravel(), c._w.full().ravel())
+    assert np.array_equal(np.asarray(sol["lam_g"]).ravel(), c._lam_g.full().ravel())
+    assert u == float(sol["x"][pr.u_index[0]])
+
+
+def test_real_time_iteration_at_rest_converges_and_is_accepted():
+    """Upright and at rest the zero plan is optimal: the one SQP step of RTI converges
+    (status Solve_Succeeded, not the iteration limit it reports elsewhere) and is applied."""
+    c = NMPCController(P, UMAX, DT, replace(FAST, horizon=6, solver="rti"))
+    u, info = c.make_step(0.0, np.zeros(4))
+    assert info.status == "Solve_Succeeded" and not info.fallback and u == pytest.approx(0.0, abs=1e-9)
+
+
+def test_a_solver_reporting_no_status_is_a_failure_with_no_iterations(monkeypatch):
+    """Stats without return_status, iter_count or success (a plugin that reports none): the
+    solve counts as failed under the name 'unknown', with 0 iterations, whatever it returned."""
+    c = NMPCController(P, UMAX, DT, FAST)
+    real = c.problem.solver
+
+    class Silent:
+        def call(self, args):
+            return real.call(args)
+
+        def stats(self):
+            return {}
+
+    monkeypatch.setattr(c.problem, "solver", Silent())
+    try:
+        u, info = c.make_step(0.0, x0(10))
+    finally:
+        monkeypatch.undo()
+    assert info.fallback and info.status == "unknown" and info.iterations == 0
+    st = c.statistics()
+    assert st["iterations_total"] == 0 and st["failures"] == 1 and st["exceptions"] == 0
+    assert st["statuses"] == {"unknown": 1}
+
+
+def test_an_exception_costs_no_iterations(monkeypatch):
+    c = NMPCController(P, UMAX, DT, FAST)
+
+    class Boom:
+        def call(self, args):
+            raise RuntimeError("solver crashed")
+
+    monkeypatch.setattr(c.problem, "solver", Boom())
+    try:
+        _, info = c.make_step(0.0, x0(10))
+    finally:
+        monkeypatch.undo()
+    assert info.iterations == 0 and c.statistics()["iterations_total"] == 0
+    assert c.statistics()["statuses"] == {"exception: RuntimeError": 1}

@@ -65,6 +65,16 @@ def test_regular_form_needs_the_input_on_the_rates_only(B):
         regular_form(A, np.array(B))
 
 
+def test_regular_form_accepts_b4_down_to_1e_12():
+    """The smallest b4 taken as nonzero is 1e-12 itself (rejected below it): the transformation
+    is then still exact, T B = [0, 0, 0, b4]."""
+    A, _ = linearise(P)
+    T, _, _ = regular_form(A, np.array([0.0, 0.0, 0.5, 1e-12]))
+    assert np.array_equal(T @ np.array([0.0, 0.0, 0.5, 1e-12]), [0.0, 0.0, 0.0, 1e-12])
+    with pytest.raises(ValueError, match=r"b4 != 0"):
+        regular_form(A, np.array([0.0, 0.0, 0.5, 0.99e-12]))
+
+
 @pytest.mark.parametrize("options", OPTIONS, ids=["paper", "reaction"])
 def test_reaching_law_holds_on_the_nonlinear_model(options):
     """Unsaturated u makes sdot = c^T f(x, u) equal -k sat(s/phi) - q s, with f from

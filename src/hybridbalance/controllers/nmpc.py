@@ -182,8 +182,10 @@ class _Transcription:
         self.shift_lam_x = ca.Function("shift_lam_x", [lx], [lx[perm_w.tolist()]])
         self.shift_lam_g = ca.Function("shift_lam_g", [lg], [lg[perm_g.tolist()]])
 
-    def call(self, x0, p, lam_x0=0.0, lam_g0=0.0):
-        """Solve from ``x0`` for the measured state ``p``; returns CasADi's output list."""
+    def call(self, x0, p, lam_x0, lam_g0):
+        """Solve from ``x0`` (multipliers ``lam_x0``, ``lam_g0``) for the measured state ``p``.
+
+        Returns CasADi's output list."""
         lbx, ubx, lbg, ubg = self.bounds_dm
         return self.solver.call([x0, p, lbx, ubx, lbg, ubg, lam_x0, lam_g0])
 
