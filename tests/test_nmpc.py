@@ -14,7 +14,7 @@ from hybridbalance.controllers.base import Controller
 from hybridbalance.controllers.lqr import lqr_gain
 from hybridbalance.controllers.nmpc import NMPCController, NMPCSettings
 from hybridbalance.discretisation import hermite_simpson_step
-from hybridbalance.model import Parameters, casadi_dynamics, dynamics, linearise
+from hybridbalance.model import ModelOptions, Parameters, casadi_dynamics, dynamics, linearise
 from hybridbalance.plants.ode import ODEPlant
 from hybridbalance.simulate import simulate
 
@@ -450,11 +450,11 @@ def test_zoh_with_the_as_printed_midpoint_plans_with_eq46_as_printed():
     assert not np.allclose(hermite_simpson_step(f, X[0], U[0], U[0], DT), X[1], atol=1e-7)
 
 
-def _lqr_rollout(x, N):
+def _lqr_rollout(x, N, options=ModelOptions()):
     """The cold-start guess written out: the saturated LQR applied at each node, the state
     advanced by classical RK4 of the NumPy model over one sample."""
-    K, h = lqr_gain(P), DT
-    f = lambda x, u: dynamics(x, u, P)  # noqa: E731
+    K, h = lqr_gain(P, options=options), DT
+    f = lambda x, u: dynamics(x, u, P, 0.0, options)  # noqa: E731
     X, U = [np.asarray(x, float)], []
     for _ in range(N):
         u = float(np.clip(-(K @ X[-1]).item(), -UMAX, UMAX))
@@ -556,3 +556,149 @@ def test_an_exception_costs_no_iterations(monkeypatch):
         monkeypatch.undo()
     assert info.iterations == 0 and c.statistics()["iterations_total"] == 0
     assert c.statistics()["statuses"] == {"exception: RuntimeError": 1}
+
+
+@pytest.mark.parametrize(
+    "dt, late, fresh",
+    [
+        (DT, 1.5e-6, False),  # beyond 1e-6 s: a pause, for sample times up to 1 s
+        (DT, 0.9e-6, True),
+        (2.0, 1.5e-6, True),  # 1e-6 of the sample time above 1 s
+        (2.0, 2.5e-6, False),
+        (1e-6, 1e-6, True),  # the bound itself is still one sample (2e-6 - 1e-6 is exact)
+    ],
+)
+def test_a_call_counts_as_the_next_sample_within_1e_6_relative(dt, late, fresh):
+    c = NMPCController(P, UMAX, dt, replace(FAST, horizon=2))
+    c.make_step(0.0, x0(1))
+    c.make_step(dt + late, x0(1))
+    assert c.statistics()["cold_starts"] == (1 if fresh else 2)
+
+
+def test_a_column_state_is_the_flat_state():
+    c = NMPCController(P, UMAX, DT, FAST)
+    u_flat, _ = c.make_step(0.0, x0(10))
+    c.reset()
+    u_col, info = c.make_step(0.0, x0(10).reshape(4, 1))
+    assert u_col == u_flat and not info.fallback
+
+
+def test_ipopt_primal_dual_warm_start_options_reach_the_solver():
+    """IPOPT iterations from 60 deg (cold) and three later samples (warm, states given here),
+    measured: 13, 4, 7, 4 with the warm-start options (warm_start_init_point, bound pushes
+    1e-6, mu_init 1e-3), 13, 7, 8, 7 with the primal warm start only. Each option moves them:
+    bound push 1 gives 14, 5, 7, 5, multiplier bound push 1 16, 6, 7, 7, mu_init 1 13, 9, 8, 9,
+    and the options without the shifted multipliers 13, 8, 8, 8."""
+    counts = {}
+    for dual in (True, False):
+        c = NMPCController(P, UMAX, DT, replace(FAST, solver="ipopt", warm_start_dual=dual))
+        infos = [c.make_step(k * DT, x0(60 - k))[1] for k in range(4)]
+        assert not any(i.fallback for i in infos)
+        counts[dual] = [i.iterations for i in infos]
+    assert counts == {True: [13, 4, 7, 4], False: [13, 7, 8, 7]}
+
+
+def test_an_sqp_iteration_limit_is_a_status_not_an_exception():
+    c = NMPCController(P, UMAX, DT, replace(FAST, max_iter=1))
+    _, info = c.make_step(0.0, x0(30))
+    assert info.fallback and info.status == "Maximum_Iterations_Exceeded" and info.iterations == 1
+    assert c.statistics()["exceptions"] == 0
+
+
+def test_a_failed_qp_inside_sqp_is_not_an_error_and_qp_max_iter_reaches_qrqp():
+    """From 60 deg a QP of the first SQP iteration fails (measured: with qrqp's error_on_fail
+    the solve raises); the SQP carries on and converges, in 5 iterations, and in 9 when qrqp
+    may take one iteration per QP."""
+    c = NMPCController(P, UMAX, DT, FAST)
+    u, info = c.make_step(0.0, x0(60))
+    assert not info.fallback and info.status == "Solve_Succeeded" and u == pytest.approx(UMAX)
+    assert c.statistics()["exceptions"] == 0 and info.iterations == 5
+    one = NMPCController(P, UMAX, DT, replace(FAST, qp_max_iter=1))
+    assert one.make_step(0.0, x0(60))[1].iterations == 9
+
+
+def test_qpoases_solves_quietly_after_its_banner(capfd):
+    """qpOASES prints its licence banner when built (CasADi's build, whatever printLevel), then
+    nothing while solving (its default printLevel prints every QP's iterations), and gives the
+    plan qrqp gives."""
+    c = NMPCController(P, UMAX, DT, replace(FAST, horizon=6, qpsol="qpoases"))
+    capfd.readouterr()
+    u, info = c.make_step(0.0, x0(10))
+    out, err = capfd.readouterr()
+    assert (out, err) == ("", "") and not info.fallback
+    ref, _ = NMPCController(P, UMAX, DT, replace(FAST, horizon=6)).make_step(0.0, x0(10))
+    assert u == pytest.approx(ref, abs=1e-9)
+
+
+def test_fatrop_rejects_the_compact_transcription():
+    """fatrop's structure detection needs identity gap rows, which the implicit Hermite-Simpson
+    defect is not (README, performance; benchmarks/nmpc_structure.py solves a lifted form):
+    building it fails on the structure, not on an option."""
+    with pytest.raises(RuntimeError, match="Fatrop: specified structure of A does not correspond"):
+        NMPCController(P, UMAX, DT, replace(FAST, horizon=2, solver="fatrop"))
+
+
+def test_a_failure_after_a_pause_falls_back_to_lqr_not_to_the_stale_plan():
+    c = NMPCController(P, UMAX, DT, FAST)
+    c.make_step(0.0, x0(20))  # a good plan, then a pause (the hybrid ran LQR meanwhile)
+    c.problem = NMPCController(P, UMAX, DT, replace(FAST, max_iter=1)).problem  # the next solve fails
+    x = x0(25)
+    u, info = c.make_step(1.0, x)
+    assert info.fallback and u == pytest.approx(float(np.clip(-(lqr_gain(P) @ x).item(), -UMAX, UMAX)))
+    st = c.statistics()
+    assert st["fallback_lqr"] == 1 and st["fallback_plan"] == 0
+
+
+def test_the_cold_start_guess_uses_the_prediction_models_options():
+    """With the body reaction torque the rollout is that model's (gain and dynamics), not the
+    paper model's."""
+    reaction = ModelOptions(body_reaction_torque=True)
+    c = NMPCController(P, UMAX, DT, replace(FAST, horizon=6), reaction)
+    pr = c.problem
+    w = c._rollout_guess(x0(10))
+    X, U = _lqr_rollout(x0(10), 6, reaction)
+    assert np.allclose([w[idx] for idx in pr.x_index], X, rtol=1e-12, atol=1e-12)
+    assert np.allclose(w[pr.u_index], U, rtol=1e-12, atol=0.0)
+    X_paper, _ = _lqr_rollout(x0(10), 6)
+    assert not np.allclose(X, X_paper, rtol=1e-6, atol=1e-6)
+
+
+@pytest.mark.parametrize(
+    "solver, stats, nan, accepted",
+    [
+        # RTI: one SQP iteration is the method, so these statuses of a finite iterate are a success
+        ("rti", {"return_status": "Maximum_Iterations_Exceeded"}, False, True),
+        ("rti", {"return_status": "Solve_Succeeded"}, False, True),
+        ("rti", {"return_status": "Search_Direction_Becomes_Too_Small"}, False, True),
+        ("rti", {"return_status": "Maximum_Iterations_Exceeded"}, True, False),
+        ("rti", {"return_status": "Infeasible_Problem_Detected", "success": True}, False, False),
+        # IPOPT: its return status decides, acceptable level included; CasADi's flag is not read
+        ("ipopt", {"return_status": "Solved_To_Acceptable_Level", "success": False}, False, True),
+        ("ipopt", {"return_status": "Maximum_Iterations_Exceeded", "success": True}, False, False),
+        # SQP: CasADi's success flag decides, not the status text
+        ("sqpmethod", {"return_status": "Solve_Succeeded", "success": False}, False, False),
+        ("sqpmethod", {"return_status": "Solve_Succeeded", "success": True}, True, False),
+    ],
+)
+def test_which_solver_outcomes_count_as_a_solve(solver, stats, nan, accepted, monkeypatch):
+    """The verdict on a solve, from the solver's reported stats (replaced here) and the
+    finiteness of the iterate it returned (made NaN here)."""
+    c = NMPCController(P, UMAX, DT, replace(FAST, horizon=6, solver=solver))
+    real = c.problem.solver
+
+    class Reporting:
+        def call(self, args):
+            out = real.call(args)
+            if nan:
+                out[c.problem.out_x] = ca.DM.nan(c.problem.nw, 1)
+            return out
+
+        def stats(self):
+            return dict(stats, iter_count=1)
+
+    monkeypatch.setattr(c.problem, "solver", Reporting())
+    try:
+        _, info = c.make_step(0.0, x0(10))
+    finally:
+        monkeypatch.undo()
+    assert info.fallback is not accepted and info.status == stats["return_status"]
