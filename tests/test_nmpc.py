@@ -293,6 +293,9 @@ def _nlpsol_call(monkeypatch, settings):
         seen.update(name=name, plugin=plugin, opts=opts, cwd=os.getcwd())
         raise _StopBuild
 
+    from hybridbalance.controllers import nmpc
+
+    monkeypatch.setattr(nmpc, "_CACHE", {})  # built now, not taken from an earlier test
     monkeypatch.setattr(ca, "nlpsol", record)
     with pytest.raises(_StopBuild):
         NMPCController(P, UMAX, DT, settings)
@@ -702,3 +705,15 @@ def test_which_solver_outcomes_count_as_a_solve(solver, stats, nan, accepted, mo
     finally:
         monkeypatch.undo()
     assert info.fallback is not accepted and info.status == stats["return_status"]
+
+
+@pytest.mark.parametrize("u_max, dt", [(0.0, DT), (-1.0, DT), (UMAX, 0.0), (UMAX, -DT)])
+def test_a_non_positive_bound_or_sample_time_is_rejected(u_max, dt):
+    with pytest.raises(ValueError, match=rf"need u_max > 0 and sample_time > 0, got {u_max}, {dt}"):
+        NMPCController(P, u_max, dt, FAST)
+
+
+def test_a_bound_below_1_n_m_is_a_bound():
+    c = NMPCController(P, 0.5, DT, replace(FAST, horizon=2))
+    u, info = c.make_step(0.0, x0(10))
+    assert c.u_max == 0.5 and u == pytest.approx(0.5) and not info.fallback
