@@ -717,3 +717,66 @@ def test_a_bound_below_1_n_m_is_a_bound():
     c = NMPCController(P, 0.5, DT, replace(FAST, horizon=2))
     u, info = c.make_step(0.0, x0(10))
     assert c.u_max == 0.5 and u == pytest.approx(0.5) and not info.fallback
+
+
+def test_exceptions_are_counted_one_by_one(monkeypatch):
+    c = NMPCController(P, UMAX, DT, FAST)
+
+    class Boom:
+        def call(self, args):
+            raise RuntimeError("solver crashed")
+
+    monkeypatch.setattr(c.problem, "solver", Boom())
+    try:
+        for k in range(2):
+            c.make_step(k * DT, x0(10))
+    finally:
+        monkeypatch.undo()
+    st = c.statistics()
+    assert st["exceptions"] == st["failures"] == st["fallbacks"] == st["fallback_lqr"] == 2
+
+
+@pytest.mark.parametrize("N", [1, 2])
+def test_the_shifted_plan_fallback_needs_a_second_input_in_the_plan(N, monkeypatch):
+    """A failure right after a good solve applies the plan's second input; a one-sample plan has
+    none, so the fallback is the saturated LQR."""
+    c = NMPCController(P, UMAX, DT, replace(FAST, horizon=N))
+    c.make_step(0.0, x0(5))
+    _, U = c.predicted_plan()
+
+    class Boom:
+        def call(self, args):
+            raise RuntimeError("solver crashed")
+
+    monkeypatch.setattr(c.problem, "solver", Boom())
+    try:
+        u, info = c.make_step(DT, x0(4))
+    finally:
+        monkeypatch.undo()
+    lqr = float(np.clip(-(lqr_gain(P) @ x0(4)).item(), -UMAX, UMAX))
+    assert info.fallback and u == pytest.approx(U[1] if N == 2 else lqr)
+    assert c.statistics()["fallback_plan"] == (1 if N == 2 else 0)
+
+
+def test_the_reported_solve_time_is_the_wall_time_of_the_step():
+    import time
+
+    c = NMPCController(P, UMAX, DT, FAST)
+    t0 = time.perf_counter()
+    _, info = c.make_step(0.0, x0(10))
+    elapsed = time.perf_counter() - t0
+    assert 0 < info.solve_time <= elapsed
+
+
+def test_solver_options_merge_into_the_plugin_options_key_by_key():
+    from hybridbalance.controllers.nmpc import _merge
+
+    base = {"print_time": False, "ipopt": {"tol": 1e-6, "max_iter": 30}, "qpsol_options": {"a": 1}}
+    extra = {"ipopt": {"tol": 1e-8, "mu_strategy": "adaptive"}, "qpsol_options": 7, "expand": {"x": 1}}
+    assert _merge(base, extra) == {
+        "print_time": False,
+        "ipopt": {"tol": 1e-8, "max_iter": 30, "mu_strategy": "adaptive"},  # merged, not replaced
+        "qpsol_options": 7,  # a plain value replaces a table
+        "expand": {"x": 1},  # a table where there was none is taken as it is
+    }
+    assert base["ipopt"] == {"tol": 1e-6, "max_iter": 30}  # the defaults are not changed in place

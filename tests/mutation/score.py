@@ -1,6 +1,7 @@
 """Mutation score of a mutmut run, and the configuration of each group of modules.
 
     python tests/mutation/score.py score [--min PERCENT]   # in the directory mutmut ran in
+    python tests/mutation/score.py score --results R1 R2   # saved `mutmut results --all true` of several runs
     python tests/mutation/score.py config GROUP pyproject.toml > build/mutation/GROUP/pyproject.toml
 
 The score is killed / (all - equivalent) per module and in total, where "killed" counts
@@ -94,6 +95,23 @@ def equivalents(path: Path = EQUIVALENT) -> dict[str, str]:
 
 def results(mutmut: str) -> dict[str, str]:
     out = subprocess.run([mutmut, "results", "--all", "true"], capture_output=True, text=True, check=True).stdout
+    return parse_results(out)
+
+
+def combined_results(paths: list[str]) -> dict[str, str]:
+    """Saved ``mutmut results --all true`` outputs of runs against growing test suites, oldest
+    first: the mutants are those of the last run (the final source); a mutant is killed if any
+    run killed it (a later suite only adds tests), else it has its status in the last run that
+    checked it, else 'not checked'."""
+    runs = [parse_results(Path(p).read_text()) for p in paths]
+    out = {}
+    for name in runs[-1]:
+        seen = [r[name] for r in runs if r.get(name, "not checked") != "not checked"]
+        out[name] = "killed" if any(st in KILLED for st in seen) else (seen[-1] if seen else "not checked")
+    return out
+
+
+def parse_results(out: str) -> dict[str, str]:
     status = {}
     for line in out.splitlines():
         name, sep, st = line.strip().rpartition(": ")
@@ -109,7 +127,7 @@ def module_of(name: str) -> str:
 
 
 def score(args: argparse.Namespace) -> int:
-    status = results(args.mutmut)
+    status = combined_results(args.results) if args.results else results(args.mutmut)
     eq = equivalents()
     stale = sorted(n for n in eq if n in status and status[n] in KILLED)
     per: dict[str, Counter] = defaultdict(Counter)
@@ -170,6 +188,9 @@ def main(argv: list[str] | None = None) -> int:
     s = sub.add_parser("score", help="print the score table and the mutants not killed")
     s.add_argument("--min", type=float, help="fail below this score (percent)")
     s.add_argument("--mutmut", default="mutmut", help="the mutmut executable")
+    s.add_argument(
+        "--results", nargs="+", metavar="FILE", help="saved `mutmut results --all true` of several runs, oldest first"
+    )
     s.set_defaults(func=score)
     c = sub.add_parser("config", help="pyproject.toml narrowed to one group, on stdout")
     c.add_argument("group", choices=sorted(GROUPS))
