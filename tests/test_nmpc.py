@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import replace
 
 import casadi as ca
@@ -13,7 +14,7 @@ from hybridbalance.controllers.base import Controller
 from hybridbalance.controllers.lqr import lqr_gain
 from hybridbalance.controllers.nmpc import NMPCController, NMPCSettings
 from hybridbalance.discretisation import hermite_simpson_step
-from hybridbalance.model import Parameters, casadi_dynamics, dynamics, linearise
+from hybridbalance.model import ModelOptions, Parameters, casadi_dynamics, dynamics, linearise
 from hybridbalance.plants.ode import ODEPlant
 from hybridbalance.simulate import simulate
 
@@ -279,6 +280,49 @@ def test_jit_build_writes_nothing_into_the_working_directory(tmp_path, monkeypat
     assert list(scratch.iterdir()) == [] and list(work.iterdir()) == []
 
 
+class _StopBuild(Exception):
+    pass
+
+
+def _nlpsol_call(monkeypatch, settings):
+    """What the transcription hands to ``casadi.nlpsol`` (name, plugin, options, working
+    directory), recorded by a stand-in that stops the build before anything is compiled."""
+    seen = {}
+
+    def record(name, plugin, nlp, opts):
+        seen.update(name=name, plugin=plugin, opts=opts, cwd=os.getcwd())
+        raise _StopBuild
+
+    from hybridbalance.controllers import nmpc
+
+    monkeypatch.setattr(nmpc, "_CACHE", {})  # built now, not taken from an earlier test
+    monkeypatch.setattr(ca, "nlpsol", record)
+    with pytest.raises(_StopBuild):
+        NMPCController(P, UMAX, DT, settings)
+    monkeypatch.undo()
+    return seen
+
+
+def test_jit_build_is_asked_of_gcc_in_the_temporary_directory_without_compiling(tmp_path, monkeypatch):
+    """The JIT options the slow test above builds with (it shows they compile and clean up),
+    checked here without a compiler: CasADi's 'shell' compiler calling gcc -O2 quietly, the
+    library in the temporary directory, and the build run from inside that directory (where
+    CasADi also writes its C source)."""
+    import tempfile
+
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    here = os.getcwd()
+    seen = _nlpsol_call(monkeypatch, replace(FAST, horizon=2, jit=True))
+    assert seen["plugin"] == "sqpmethod"
+    opts = seen["opts"]
+    assert opts["jit"] is True and opts["compiler"] == "shell"
+    jit = {"compiler": "gcc", "flags": ["-O2"], "verbose": False, "directory": f"{tmp_path}{os.sep}"}
+    assert opts["jit_options"] == jit
+    assert seen["cwd"] == str(tmp_path) and os.getcwd() == here
+    plain = _nlpsol_call(monkeypatch, replace(FAST, horizon=2))
+    assert "jit" not in plain["opts"] and "jit_options" not in plain["opts"] and plain["cwd"] == here
+
+
 # ---------------------------------------------------------------- configuration reaches the solver
 @pytest.mark.parametrize(
     "kw",
@@ -407,3 +451,332 @@ def test_zoh_with_the_as_printed_midpoint_plans_with_eq46_as_printed():
         res = lambda xn, k=k: hermite_simpson_residual(f, X[k], U[k], U[k], xn, DT, midpoint="as_printed")  # noqa: E731
         assert np.allclose(fsolve(res, X[k + 1], xtol=1e-13), X[k + 1], atol=1e-7)
     assert not np.allclose(hermite_simpson_step(f, X[0], U[0], U[0], DT), X[1], atol=1e-7)
+
+
+def _lqr_rollout(x, N, options=ModelOptions()):
+    """The cold-start guess written out: the saturated LQR applied at each node, the state
+    advanced by classical RK4 of the NumPy model over one sample."""
+    K, h = lqr_gain(P, options=options), DT
+    f = lambda x, u: dynamics(x, u, P, 0.0, options)  # noqa: E731
+    X, U = [np.asarray(x, float)], []
+    for _ in range(N):
+        u = float(np.clip(-(K @ X[-1]).item(), -UMAX, UMAX))
+        k1 = f(X[-1], u)
+        k2 = f(X[-1] + h / 2 * k1, u)
+        k3 = f(X[-1] + h / 2 * k2, u)
+        k4 = f(X[-1] + h * k3, u)
+        X.append(X[-1] + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4))
+        U.append(u)
+    return np.array(X), np.array(U)
+
+
+def test_cold_start_guess_is_the_saturated_lqr_rollout_of_the_prediction_model():
+    c = NMPCController(P, UMAX, DT, FAST)
+    pr = c.problem
+    w = c._rollout_guess(x0(10))
+    X, U = _lqr_rollout(x0(10), 20)
+    assert np.allclose([w[idx] for idx in pr.x_index], X, rtol=1e-12, atol=1e-12)
+    assert np.allclose(w[pr.u_index], U, rtol=1e-12, atol=0.0)
+    assert np.all(np.abs(U) < UMAX) and abs(U[0]) > 1.0  # an unsaturated, nonzero law
+
+
+def test_cold_start_guess_holds_the_last_state_where_the_rollout_passes_pi():
+    """From theta = 3 rad turning at 10 rad/s, one sample takes theta past pi whatever the
+    torque: every node of the guess is then the initial state, every input sat(-K x0)."""
+    c = NMPCController(P, UMAX, DT, FAST)
+    pr = c.problem
+    x = np.array([0.0, 3.0, 0.0, 10.0])
+    X, _ = _lqr_rollout(x, 1)
+    assert X[1][1] > math.pi and abs(X[1][2]) < math.pi  # past pi in theta, not in ydot
+    w = c._rollout_guess(x)
+    assert np.array_equal(np.array([w[idx] for idx in pr.x_index]), np.tile(x, (21, 1)))
+    assert np.array_equal(w[pr.u_index], np.full(20, float(np.clip(-(lqr_gain(P) @ x).item(), -UMAX, UMAX))))
+
+
+@pytest.mark.parametrize("guess", ["lqr_rollout", "zeros"])
+def test_a_cold_start_solves_from_the_guess_with_zero_multipliers(guess):
+    """The first solve is the NLP solver called directly (bounds of Eq. 40 written out here)
+    from the configured guess (the rollout checked above) with zero multipliers: the same
+    iterate bit for bit and the same iteration count. From 30 deg the guesses take 4 and 5
+    SQP iterations, and a unit multiplier guess on the bounds 7 (measured)."""
+    c = NMPCController(P, UMAX, DT, replace(FAST, initial_guess=guess))
+    pr = c.problem
+    x = x0(30)
+    u, info = c.make_step(0.0, x)
+    w0 = c._rollout_guess(x) if guess == "lqr_rollout" else np.zeros(pr.nw)
+    lbx, ubx = np.full(pr.nw, -np.inf), np.full(pr.nw, np.inf)
+    lbx[pr.u_index], ubx[pr.u_index] = -UMAX, UMAX
+    sol = pr.solver(x0=w0, p=x, lbx=lbx, ubx=ubx, lbg=0.0, ubg=0.0, lam_x0=0.0, lam_g0=0.0)
+    assert info.iterations == pr.solver.stats()["iter_count"] == {"lqr_rollout": 4, "zeros": 5}[guess]
+    assert np.array_equal(np.asarray(sol["x"]).ravel(), c._w.full().ravel())
+    assert np.array_equal(np.asarray(sol["lam_g"]).ravel(), c._lam_g.full().ravel())
+    assert u == float(sol["x"][pr.u_index[0]])
+
+
+def test_real_time_iteration_at_rest_converges_and_is_accepted():
+    """Upright and at rest the zero plan is optimal: the one SQP step of RTI converges
+    (status Solve_Succeeded, not the iteration limit it reports elsewhere) and is applied."""
+    c = NMPCController(P, UMAX, DT, replace(FAST, horizon=6, solver="rti"))
+    u, info = c.make_step(0.0, np.zeros(4))
+    assert info.status == "Solve_Succeeded" and not info.fallback and u == pytest.approx(0.0, abs=1e-9)
+
+
+def test_a_solver_reporting_no_status_is_a_failure_with_no_iterations(monkeypatch):
+    """Stats without return_status, iter_count or success (a plugin that reports none): the
+    solve counts as failed under the name 'unknown', with 0 iterations, whatever it returned."""
+    c = NMPCController(P, UMAX, DT, FAST)
+    real = c.problem.solver
+
+    class Silent:
+        def call(self, args):
+            return real.call(args)
+
+        def stats(self):
+            return {}
+
+    monkeypatch.setattr(c.problem, "solver", Silent())
+    try:
+        u, info = c.make_step(0.0, x0(10))
+    finally:
+        monkeypatch.undo()
+    assert info.fallback and info.status == "unknown" and info.iterations == 0
+    st = c.statistics()
+    assert st["iterations_total"] == 0 and st["failures"] == 1 and st["exceptions"] == 0
+    assert st["statuses"] == {"unknown": 1}
+
+
+def test_an_exception_costs_no_iterations(monkeypatch):
+    c = NMPCController(P, UMAX, DT, FAST)
+
+    class Boom:
+        def call(self, args):
+            raise RuntimeError("solver crashed")
+
+    monkeypatch.setattr(c.problem, "solver", Boom())
+    try:
+        _, info = c.make_step(0.0, x0(10))
+    finally:
+        monkeypatch.undo()
+    assert info.iterations == 0 and c.statistics()["iterations_total"] == 0
+    assert c.statistics()["statuses"] == {"exception: RuntimeError": 1}
+
+
+@pytest.mark.parametrize(
+    "dt, late, fresh",
+    [
+        (DT, 1.5e-6, False),  # beyond 1e-6 s: a pause, for sample times up to 1 s
+        (DT, 0.9e-6, True),
+        (2.0, 1.5e-6, True),  # 1e-6 of the sample time above 1 s
+        (2.0, 2.5e-6, False),
+        (1e-6, 1e-6, True),  # the bound itself is still one sample (2e-6 - 1e-6 is exact)
+    ],
+)
+def test_a_call_counts_as_the_next_sample_within_1e_6_relative(dt, late, fresh):
+    c = NMPCController(P, UMAX, dt, replace(FAST, horizon=2))
+    c.make_step(0.0, x0(1))
+    c.make_step(dt + late, x0(1))
+    assert c.statistics()["cold_starts"] == (1 if fresh else 2)
+
+
+def test_a_column_state_is_the_flat_state():
+    c = NMPCController(P, UMAX, DT, FAST)
+    u_flat, _ = c.make_step(0.0, x0(10))
+    c.reset()
+    u_col, info = c.make_step(0.0, x0(10).reshape(4, 1))
+    assert u_col == u_flat and not info.fallback
+
+
+def test_ipopt_primal_dual_warm_start_options_reach_the_solver():
+    """IPOPT iterations from 60 deg (cold) and three later samples (warm, states given here),
+    measured: 13, 4, 7, 4 with the warm-start options (warm_start_init_point, bound pushes
+    1e-6, mu_init 1e-3), 13, 7, 8, 7 with the primal warm start only. Each option moves them:
+    bound push 1 gives 14, 5, 7, 5, multiplier bound push 1 16, 6, 7, 7, mu_init 1 13, 9, 8, 9,
+    and the options without the shifted multipliers 13, 8, 8, 8."""
+    counts = {}
+    for dual in (True, False):
+        c = NMPCController(P, UMAX, DT, replace(FAST, solver="ipopt", warm_start_dual=dual))
+        infos = [c.make_step(k * DT, x0(60 - k))[1] for k in range(4)]
+        assert not any(i.fallback for i in infos)
+        counts[dual] = [i.iterations for i in infos]
+    assert counts == {True: [13, 4, 7, 4], False: [13, 7, 8, 7]}
+
+
+def test_an_sqp_iteration_limit_is_a_status_not_an_exception():
+    c = NMPCController(P, UMAX, DT, replace(FAST, max_iter=1))
+    _, info = c.make_step(0.0, x0(30))
+    assert info.fallback and info.status == "Maximum_Iterations_Exceeded" and info.iterations == 1
+    assert c.statistics()["exceptions"] == 0
+
+
+def test_a_failed_qp_inside_sqp_is_not_an_error_and_qp_max_iter_reaches_qrqp():
+    """From 60 deg a QP of the first SQP iteration fails (measured: with qrqp's error_on_fail
+    the solve raises); the SQP carries on and converges, in 5 iterations, and in 9 when qrqp
+    may take one iteration per QP."""
+    c = NMPCController(P, UMAX, DT, FAST)
+    u, info = c.make_step(0.0, x0(60))
+    assert not info.fallback and info.status == "Solve_Succeeded" and u == pytest.approx(UMAX)
+    assert c.statistics()["exceptions"] == 0 and info.iterations == 5
+    one = NMPCController(P, UMAX, DT, replace(FAST, qp_max_iter=1))
+    assert one.make_step(0.0, x0(60))[1].iterations == 9
+
+
+def test_qpoases_solves_quietly_after_its_banner(capfd):
+    """qpOASES prints its licence banner when built (CasADi's build, whatever printLevel), then
+    nothing while solving (its default printLevel prints every QP's iterations), and gives the
+    plan qrqp gives."""
+    c = NMPCController(P, UMAX, DT, replace(FAST, horizon=6, qpsol="qpoases"))
+    capfd.readouterr()
+    u, info = c.make_step(0.0, x0(10))
+    out, err = capfd.readouterr()
+    assert (out, err) == ("", "") and not info.fallback
+    ref, _ = NMPCController(P, UMAX, DT, replace(FAST, horizon=6)).make_step(0.0, x0(10))
+    assert u == pytest.approx(ref, abs=1e-9)
+
+
+def test_fatrop_rejects_the_compact_transcription():
+    """fatrop's structure detection needs identity gap rows, which the implicit Hermite-Simpson
+    defect is not (README, performance; benchmarks/nmpc_structure.py solves a lifted form):
+    building it fails on the structure, not on an option."""
+    with pytest.raises(RuntimeError, match="Fatrop: specified structure of A does not correspond"):
+        NMPCController(P, UMAX, DT, replace(FAST, horizon=2, solver="fatrop"))
+
+
+def test_a_failure_after_a_pause_falls_back_to_lqr_not_to_the_stale_plan():
+    c = NMPCController(P, UMAX, DT, FAST)
+    c.make_step(0.0, x0(20))  # a good plan, then a pause (the hybrid ran LQR meanwhile)
+    c.problem = NMPCController(P, UMAX, DT, replace(FAST, max_iter=1)).problem  # the next solve fails
+    x = x0(25)
+    u, info = c.make_step(1.0, x)
+    assert info.fallback and u == pytest.approx(float(np.clip(-(lqr_gain(P) @ x).item(), -UMAX, UMAX)))
+    st = c.statistics()
+    assert st["fallback_lqr"] == 1 and st["fallback_plan"] == 0
+
+
+def test_the_cold_start_guess_uses_the_prediction_models_options():
+    """With the body reaction torque the rollout is that model's (gain and dynamics), not the
+    paper model's."""
+    reaction = ModelOptions(body_reaction_torque=True)
+    c = NMPCController(P, UMAX, DT, replace(FAST, horizon=6), reaction)
+    pr = c.problem
+    w = c._rollout_guess(x0(10))
+    X, U = _lqr_rollout(x0(10), 6, reaction)
+    assert np.allclose([w[idx] for idx in pr.x_index], X, rtol=1e-12, atol=1e-12)
+    assert np.allclose(w[pr.u_index], U, rtol=1e-12, atol=0.0)
+    X_paper, _ = _lqr_rollout(x0(10), 6)
+    assert not np.allclose(X, X_paper, rtol=1e-6, atol=1e-6)
+
+
+@pytest.mark.parametrize(
+    "solver, stats, nan, accepted",
+    [
+        # RTI: one SQP iteration is the method, so these statuses of a finite iterate are a success
+        ("rti", {"return_status": "Maximum_Iterations_Exceeded"}, False, True),
+        ("rti", {"return_status": "Solve_Succeeded"}, False, True),
+        ("rti", {"return_status": "Search_Direction_Becomes_Too_Small"}, False, True),
+        ("rti", {"return_status": "Maximum_Iterations_Exceeded"}, True, False),
+        ("rti", {"return_status": "Infeasible_Problem_Detected", "success": True}, False, False),
+        # IPOPT: its return status decides, acceptable level included; CasADi's flag is not read
+        ("ipopt", {"return_status": "Solved_To_Acceptable_Level", "success": False}, False, True),
+        ("ipopt", {"return_status": "Maximum_Iterations_Exceeded", "success": True}, False, False),
+        # SQP: CasADi's success flag decides, not the status text
+        ("sqpmethod", {"return_status": "Solve_Succeeded", "success": False}, False, False),
+        ("sqpmethod", {"return_status": "Solve_Succeeded", "success": True}, True, False),
+    ],
+)
+def test_which_solver_outcomes_count_as_a_solve(solver, stats, nan, accepted, monkeypatch):
+    """The verdict on a solve, from the solver's reported stats (replaced here) and the
+    finiteness of the iterate it returned (made NaN here)."""
+    c = NMPCController(P, UMAX, DT, replace(FAST, horizon=6, solver=solver))
+    real = c.problem.solver
+
+    class Reporting:
+        def call(self, args):
+            out = real.call(args)
+            if nan:
+                out[c.problem.out_x] = ca.DM.nan(c.problem.nw, 1)
+            return out
+
+        def stats(self):
+            return dict(stats, iter_count=1)
+
+    monkeypatch.setattr(c.problem, "solver", Reporting())
+    try:
+        _, info = c.make_step(0.0, x0(10))
+    finally:
+        monkeypatch.undo()
+    assert info.fallback is not accepted and info.status == stats["return_status"]
+
+
+@pytest.mark.parametrize("u_max, dt", [(0.0, DT), (-1.0, DT), (UMAX, 0.0), (UMAX, -DT)])
+def test_a_non_positive_bound_or_sample_time_is_rejected(u_max, dt):
+    with pytest.raises(ValueError, match=rf"need u_max > 0 and sample_time > 0, got {u_max}, {dt}"):
+        NMPCController(P, u_max, dt, FAST)
+
+
+def test_a_bound_below_1_n_m_is_a_bound():
+    c = NMPCController(P, 0.5, DT, replace(FAST, horizon=2))
+    u, info = c.make_step(0.0, x0(10))
+    assert c.u_max == 0.5 and u == pytest.approx(0.5) and not info.fallback
+
+
+def test_exceptions_are_counted_one_by_one(monkeypatch):
+    c = NMPCController(P, UMAX, DT, FAST)
+
+    class Boom:
+        def call(self, args):
+            raise RuntimeError("solver crashed")
+
+    monkeypatch.setattr(c.problem, "solver", Boom())
+    try:
+        for k in range(2):
+            c.make_step(k * DT, x0(10))
+    finally:
+        monkeypatch.undo()
+    st = c.statistics()
+    assert st["exceptions"] == st["failures"] == st["fallbacks"] == st["fallback_lqr"] == 2
+
+
+@pytest.mark.parametrize("N", [1, 2])
+def test_the_shifted_plan_fallback_needs_a_second_input_in_the_plan(N, monkeypatch):
+    """A failure right after a good solve applies the plan's second input; a one-sample plan has
+    none, so the fallback is the saturated LQR."""
+    c = NMPCController(P, UMAX, DT, replace(FAST, horizon=N))
+    c.make_step(0.0, x0(5))
+    _, U = c.predicted_plan()
+
+    class Boom:
+        def call(self, args):
+            raise RuntimeError("solver crashed")
+
+    monkeypatch.setattr(c.problem, "solver", Boom())
+    try:
+        u, info = c.make_step(DT, x0(4))
+    finally:
+        monkeypatch.undo()
+    lqr = float(np.clip(-(lqr_gain(P) @ x0(4)).item(), -UMAX, UMAX))
+    assert info.fallback and u == pytest.approx(U[1] if N == 2 else lqr)
+    assert c.statistics()["fallback_plan"] == (1 if N == 2 else 0)
+
+
+def test_the_reported_solve_time_is_the_wall_time_of_the_step():
+    import time
+
+    c = NMPCController(P, UMAX, DT, FAST)
+    t0 = time.perf_counter()
+    _, info = c.make_step(0.0, x0(10))
+    elapsed = time.perf_counter() - t0
+    assert 0 < info.solve_time <= elapsed
+
+
+def test_solver_options_merge_into_the_plugin_options_key_by_key():
+    from hybridbalance.controllers.nmpc import _merge
+
+    base = {"print_time": False, "ipopt": {"tol": 1e-6, "max_iter": 30}, "qpsol_options": {"a": 1}}
+    extra = {"ipopt": {"tol": 1e-8, "mu_strategy": "adaptive"}, "qpsol_options": 7, "expand": {"x": 1}}
+    assert _merge(base, extra) == {
+        "print_time": False,
+        "ipopt": {"tol": 1e-8, "max_iter": 30, "mu_strategy": "adaptive"},  # merged, not replaced
+        "qpsol_options": 7,  # a plain value replaces a table
+        "expand": {"x": 1},  # a table where there was none is taken as it is
+    }
+    assert base["ipopt"] == {"tol": 1e-6, "max_iter": 30}  # the defaults are not changed in place
