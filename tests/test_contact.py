@@ -280,3 +280,115 @@ def test_diagnostics_after_reset_are_those_of_the_initial_state():
     assert (st["plant"], st["substeps"], st["slip_substeps"], st["slip_time_s"]) == ("contact", 0, 0, 0.0)
     assert st["max_motor_speed"] == pytest.approx(abs(-0.5 / p.r + 2.0), rel=1e-12)
     assert st["final_slip_distance"] == 0.0
+
+
+# -- conservation laws and bookkeeping by hand -------------------------------------------------
+
+
+def test_frictionless_momentum_is_the_impulse_of_the_pulse():
+    """mu = 0: the only horizontal external force is the disturbance (motor torques and the
+    pivot act between the two bodies), so the horizontal momentum at every sample is F times
+    the part of the pulse elapsed, here edges at 0.123 s and 0.223 s inside 10 ms samples."""
+    from hybridbalance.disturbances import PulseDisturbance
+
+    F, on, off = 50.0, 0.123, 0.223
+    pulse = PulseDisturbance(F, onset=on, duration=off - on)
+    plant = ContactPlant(P, 0.0)
+    plant.reset([0.0, 0.05, 0.0, 0.0])
+    for k in range(1, 31):
+        plant.make_step(3.0, 0.01, pulse)
+        px = plant.wheel.mass * plant.wheel.velocity.x + plant.body.mass * plant.body.velocity.x
+        assert px == pytest.approx(F * max(0.0, min(0.01 * k, off) - on), abs=1e-8), k
+
+
+def test_rolling_leaves_no_slip_distance_from_any_start():
+    """Ample friction, rolling from y0 = 0.3 m at 0.5 m/s: the axle travels ~5 cm in 0.1 s
+    while the rolled distance -r phi keeps up, so the offset y - y0 + r phi stays ~0."""
+    plant = ContactPlant(P, 1.0)
+    plant.reset([0.3, 0.0, 0.5, 0.0])
+    for _ in range(10):
+        plant.make_step(0.0, 0.01, NONE)
+    travel = plant.state[0] - 0.3
+    assert 0.04 < travel < 0.06
+    assert plant.wheel.angle == pytest.approx(-travel / P.r, rel=1e-4)
+    assert abs(plant.slip_distance()) < 1e-6 and abs(plant.statistics()["final_slip_distance"]) < 1e-6
+
+
+def test_mechanical_energy_at_rest_and_in_motion_by_hand():
+    """Upright at rest: potential energy only, wheel centre at r (less the initial 1e-9 m
+    overlap), body centroid at r + L. In motion: plus the kinetic energy of both bodies from the
+    placement formulas of reset (wheel rolling, body velocity (ydot + L cos(th) thd, -L sin(th) thd))."""
+    plant = ContactPlant(P, 1.0)
+    r_w = P.r - 1e-9
+    assert plant.mechanical_energy() == pytest.approx(2 * P.m_w * P.g * r_w + P.m_p * P.g * (P.r + P.L), rel=1e-14)
+    y, th, yd, thd = 0.0, 0.2, 0.5, -1.0
+    plant.reset([y, th, yd, thd])
+    vb2 = (yd + P.L * math.cos(th) * thd) ** 2 + (P.L * math.sin(th) * thd) ** 2
+    expected = (
+        0.5 * 2 * P.m_w * yd**2
+        + 0.5 * 2 * P.J_w * (yd / P.r) ** 2
+        + 0.5 * P.m_p * vb2
+        + 0.5 * P.J_p * thd**2
+        + 2 * P.m_w * P.g * r_w
+        + P.m_p * P.g * (P.r + P.L * math.cos(th))
+    )
+    assert plant.mechanical_energy() == pytest.approx(expected, rel=1e-12)
+
+
+@pytest.mark.parametrize("g", [P.g, 0.01])
+def test_friction_ratio_is_friction_over_mu_times_normal(g):
+    """At any weight, 0.57 N (g = 0.01) included: the reported ratio is friction / (mu N) of the
+    same step, positive while the motors push."""
+    p = Parameters(g=g)
+    plant = ContactPlant(p, 0.5)
+    plant.reset([0.0, 0.0, 0.0, 0.0])
+    plant.make_step(0.002 * g, 0.01, NONE)
+    info = plant.step_info()
+    assert 0.0 < info["normal_force"] and 0.0 < info["friction_force"]
+    assert info["friction_ratio"] == info["friction_force"] / (0.5 * info["normal_force"])
+
+
+def test_no_contact_or_no_friction_gives_a_zero_friction_ratio():
+    """A wheel lifted off the ground has no contact: no normal or friction force and a ratio of
+    0 (not 0 / 0); mu = 0 gives a ratio of 0 whatever the normal force."""
+    plant = ContactPlant(P, 1.0)
+    plant.wheel.position += (0.0, 1.0)
+    plant.body.position += (0.0, 1.0)
+    plant.make_step(10.0, 0.01, NONE)
+    info = plant.step_info()
+    assert (info["normal_force"], info["friction_force"], info["friction_ratio"]) == (0.0, 0.0, 0.0)
+    slick = ContactPlant(P, 0.0)
+    slick.make_step(10.0, 0.01, NONE)
+    assert slick.step_info()["normal_force"] > 0.0 and slick.step_info()["friction_ratio"] == 0.0
+
+
+def test_slip_bookkeeping_counts_each_substep_above_the_threshold():
+    """Low friction and a hard push: every slipping substep adds one count and one substep
+    length; the threshold is strict, so at the run's own maximum slip nothing counts."""
+
+    def run(threshold):
+        plant = ContactPlant(P, 0.05, slip_threshold=threshold)
+        plant.reset([0.0, 0.0, 0.0, 0.0])
+        for _ in range(5):
+            plant.make_step(30.0, 0.01, NONE)
+        return plant.statistics()
+
+    st = run(1e-3)
+    assert 1 < st["slip_substeps"] <= st["substeps"] == 50
+    assert st["slip_time_s"] == pytest.approx(st["slip_substeps"] * 1e-3, rel=1e-12)
+    at_max = run(st["max_abs_slip_speed"])
+    assert at_max["max_abs_slip_speed"] == st["max_abs_slip_speed"]
+    assert (at_max["slip_substeps"], at_max["slip_time_s"]) == (0, 0.0)
+
+
+def test_max_motor_speed_is_the_largest_relative_wheel_speed_of_any_substep():
+    """One substep per sample, so the samples see every substep: the statistic equals the
+    largest |omega_wheel - omega_body| over them, the initial state included."""
+    plant = ContactPlant(P, 1.0)
+    plant.reset([0.0, 0.1, 0.5, 2.0])
+    speeds = [abs(plant.wheel.angular_velocity - plant.body.angular_velocity)]
+    for _ in range(40):
+        plant.make_step(-20.0, 1e-3, NONE)
+        speeds.append(abs(plant.wheel.angular_velocity - plant.body.angular_velocity))
+    assert plant.statistics()["max_motor_speed"] == max(speeds)
+    assert max(speeds) > speeds[0]

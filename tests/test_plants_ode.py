@@ -109,3 +109,54 @@ def test_make_plant_passes_the_substep_and_rejects_unknown_names():
     assert isinstance(plant, ODEPlant) and plant.max_substep == 5e-4
     with pytest.raises(ValueError, match="unknown plant 'mujoco'"):
         make_plant("mujoco", {}, Parameters())
+
+
+@pytest.mark.parametrize("index", [0, 1], ids=["ode", "contact"])
+def test_a_sample_shorter_than_a_substep_is_one_substep(index):
+    """2^-11 s samples with 2^-10 s substeps: one substep each, 8 in all; an edge inside such a
+    sample splits it into two substeps."""
+    h = 2.0**-10
+    plant = _plants(h)[index]
+    plant.reset([0.0, 0.05, 0.0, 0.0])
+    for _ in range(8):
+        plant.make_step(0.0, h / 2, NoDisturbance())
+    assert _substeps(plant) == 8
+    plant.reset([0.0, 0.05, 0.0, 0.0])
+    plant.make_step(0.0, h / 2, StepDisturbance(10.0, h / 4))
+    assert _substeps(plant) == 2
+
+
+def test_ode_plant_before_any_reset_and_its_substep_bounds():
+    """A new plant is at rest at the origin with no substeps; max_substep may be 0.1 s, not more,
+    and must be positive, named in the error."""
+    plant = ODEPlant(Parameters())
+    assert plant.t == 0.0 and plant.state.tolist() == [0.0, 0.0, 0.0, 0.0]
+    assert plant.statistics() == {"plant": "ode", "rk4_substeps": 0}
+    plant.make_step(0.0, 0.01, NoDisturbance())
+    assert plant.statistics() == {"plant": "ode", "rk4_substeps": 10}
+    plant.reset([0.0, 0.1, 0.0, 0.0])
+    assert plant.statistics()["rk4_substeps"] == 0
+    assert ODEPlant(Parameters(), max_substep=0.1).max_substep == 0.1
+    for bad in (0.1 + 1e-12, -1e-3, 0.0):
+        with pytest.raises(ValueError, match=rf"^max_substep must be in \(0, 0.1\] s, got {bad}$"):
+            ODEPlant(Parameters(), max_substep=bad)
+
+
+def test_ode_plant_follows_its_options_and_parameters():
+    """The reaction-torque option and the parameters reach the integrated model: one sample of
+    the plant equals one of the model's own equations integrated by scipy with each option."""
+    from hybridbalance.model import ModelOptions, accelerations
+
+    x0, u, p = [0.0, 0.2, 0.1, -0.3], 12.0, Parameters(m_h=70.0)
+    for opt in (False, True):
+        options = ModelOptions(body_reaction_torque=opt)
+        plant = ODEPlant(p, options)
+        plant.reset(x0)
+        x = plant.make_step(u, 0.02, NoDisturbance())
+
+        def f(t, s, options=options):
+            a = accelerations(s[1], s[3], u, 0.0, p, options)
+            return [s[2], s[3], a[0], a[1]]
+
+        ref = solve_ivp(f, (0.0, 0.02), x0, method="DOP853", rtol=1e-13, atol=1e-13).y[:, -1]
+        np.testing.assert_allclose(x, ref, atol=1e-11)

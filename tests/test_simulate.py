@@ -195,3 +195,195 @@ def test_load_without_metadata_or_force_column_takes_the_defaults(tmp_path):
     integral = _record(extra={"count": np.array([0.0, 1.0, 2.0, 3.0])})
     integral.save(tmp_path / "i.csv")
     assert RunRecord.load(tmp_path / "i.csv").extra["count"].dtype == np.float64
+
+
+class _Scripted:
+    """Plant whose pitch after step j is ``thetas[j]`` (or raises there, for ``"raise"``); y
+    integrates the input it was given; step_info reports 10 per step taken."""
+
+    name = "scripted"
+
+    def __init__(self, thetas):
+        self.thetas, self.inputs = thetas, []
+
+    def reset(self, x0, t0=0.0):
+        self.state, self.t, self.inputs = np.array(x0, float), t0, []
+
+    def make_step(self, u, dt, disturbance):
+        th = self.thetas[len(self.inputs)]
+        if th == "raise":
+            raise RuntimeError("boom")
+        self.inputs.append((u, dt, disturbance.force(self.t)))
+        self.t += dt
+        self.state = self.state + np.array([u * dt, 0.0, 0.0, 0.0])
+        self.state[1] = th
+        return self.state.copy()
+
+    def step_info(self):
+        return {"probe": 10.0 * len(self.inputs)}
+
+    def statistics(self):
+        return {"kind": "scripted"}
+
+
+class _Scripted_law(_Constant):
+    """Input k + 1 at sample k with the given modes, solve times, iterations and fallbacks."""
+
+    MODES = ("a", "a", "b", "a")
+
+    def make_step(self, t, x):
+        k = len(self.calls)
+        self.calls.append((t, np.array(x)))
+        solve_time = (0.5, 0.25, 2.0, 0.125)[k]
+        return k + 1, StepInfo(mode=self.MODES[k], solve_time=solve_time, iterations=k + 1, fallback=k in (1, 2))
+
+
+def _fake_clock(monkeypatch):
+    """simulate's clock ticks 1 s per reading, so its timing statistics are counts."""
+    import types
+
+    import hybridbalance.simulate as sim
+
+    ticks = iter(range(1000))
+    monkeypatch.setattr(sim, "time", types.SimpleNamespace(perf_counter=lambda: float(next(ticks))))
+
+
+def test_a_complete_run_records_every_sample_and_its_statistics_by_hand(monkeypatch):
+    """4 samples of 0.25 s (0.9 s rounds to 4 samples), a step force of 3 N from 0.5 s: the plant
+    gets each input for one sample, the controller sees each state at its sample time; the last
+    row repeats the last input and mode; plant diagnostics start with the initial state's;
+    statistics counted by hand (switches a-a-b-a-a: 2; fallbacks 2; solve times 2.875 s in all,
+    2.0 s the longest; 10 iterations); one clock reading per tick: 4 s in the controller, 9 s in all."""
+    from hybridbalance.disturbances import StepDisturbance
+
+    _fake_clock(monkeypatch)
+    ctrl, plant = _Scripted_law(), _Scripted([0.1, 0.2, 0.3, 0.4])
+    rec = simulate(ctrl, plant, [0.5, 0.0, 0.0, 0.0], 0.9, 0.25, StepDisturbance(3.0, 0.5))
+    assert (rec.outcome, rec.failure_reason) == ("completed", "")
+    np.testing.assert_array_equal(rec.t, [0.0, 0.25, 0.5, 0.75, 1.0])
+    assert [t for t, _ in ctrl.calls] == [0.0, 0.25, 0.5, 0.75]
+    np.testing.assert_array_equal([x for _, x in ctrl.calls], rec.x[:-1])
+    assert plant.inputs == [(1.0, 0.25, 0.0), (2.0, 0.25, 0.0), (3.0, 0.25, 3.0), (4.0, 0.25, 3.0)]
+    np.testing.assert_array_equal(rec.x[:, 0], [0.5, 0.75, 1.25, 2.0, 3.0])
+    np.testing.assert_array_equal(rec.theta, [0.0, 0.1, 0.2, 0.3, 0.4])
+    np.testing.assert_array_equal(rec.u, [1.0, 2.0, 3.0, 4.0, 4.0])
+    assert rec.mode == ["a", "a", "b", "a", "a"]
+    np.testing.assert_array_equal(rec.force, [0.0, 0.0, 3.0, 3.0, 3.0])
+    assert list(rec.extra) == ["probe"]
+    np.testing.assert_array_equal(rec.extra["probe"], [0.0, 10.0, 20.0, 30.0, 40.0])
+    assert rec.statistics == {
+        "controller": "const",
+        "steps": 4,
+        "mode_switches": 2,
+        "fallbacks": 2,
+        "solve_time_total_s": 2.875,
+        "solve_time_max_s": 2.0,
+        "iterations_total": 10,
+        "wall_time_s": 9.0,
+        "controller_time_s": 4.0,
+        "controller_calls": 4,
+        "plant_kind": "scripted",
+    }
+
+
+def test_a_plant_exception_ends_the_run_at_the_last_state(monkeypatch):
+    """The plant raises in the third sample: the trajectory ends at the second state, the input
+    and mode of the failed sample are dropped (the last row repeats the second's), the force is
+    the disturbance's at the last time; the controller's three steps are counted."""
+    from hybridbalance.disturbances import StepDisturbance
+
+    rec = simulate(_Scripted_law(), _Scripted([0.1, 0.2, "raise"]), [0, 0, 0, 0], 1.0, 0.25, StepDisturbance(3.0, 0.5))
+    assert (rec.outcome, rec.failure_reason) == ("failed", "plant raised RuntimeError: boom")
+    np.testing.assert_array_equal(rec.t, [0.0, 0.25, 0.5])
+    np.testing.assert_array_equal(rec.u, [1.0, 2.0, 2.0])
+    assert rec.mode == ["a", "a", "a"]
+    np.testing.assert_array_equal(rec.force, [0.0, 0.0, 3.0])
+    np.testing.assert_array_equal(rec.extra["probe"], [0.0, 10.0, 20.0])
+    st = rec.statistics
+    assert (st["steps"], st["mode_switches"], st["fallbacks"], st["iterations_total"]) == (3, 0, 2, 6)
+    assert "traceback" not in st
+
+
+def test_a_non_finite_state_is_not_recorded():
+    rec = simulate(_Scripted_law(), _Scripted([0.1, 0.2, math.nan]), [0, 0, 0, 0], 1.0, 0.25)
+    assert (rec.outcome, rec.failure_reason) == ("failed", "state became non-finite at t=0.7500 s")
+    np.testing.assert_array_equal(rec.t, [0.0, 0.25, 0.5])
+    np.testing.assert_array_equal(rec.u, [1.0, 2.0, 2.0])
+    assert rec.mode == ["a", "a", "a"] and np.all(np.isfinite(rec.x))
+    np.testing.assert_array_equal(rec.extra["probe"], [0.0, 10.0, 20.0])
+
+
+@pytest.mark.parametrize("sign", [1.0, -1.0])
+def test_reaching_the_overturn_angle_ends_the_run_with_that_state(sign):
+    """|theta| equal to the overturn angle (30 deg here) is an overturn, either side; the
+    overturned state is the last row; the reason names the angle and the time."""
+    angle = math.radians(30.0)
+    rec = simulate(
+        _Scripted_law(), _Scripted([0.1 * sign, angle * sign, 0.0, 0.0]), [0, 0, 0, 0], 1.0, 0.25, overturn_angle=angle
+    )
+    assert (rec.outcome, rec.failure_reason) == ("failed", "overturned: |theta| reached 30.0 deg at t=0.5000 s")
+    np.testing.assert_array_equal(rec.theta, [0.0, 0.1 * sign, angle * sign])
+    np.testing.assert_array_equal(rec.u, [1.0, 2.0, 2.0])
+    assert rec.mode == ["a", "a", "a"]
+    just_below = simulate(
+        _Scripted_law(), _Scripted([0.1, np.nextafter(angle, 0.0), 0.0, 0.0]), [0, 0, 0, 0], 1.0, 0.25, None, angle
+    )
+    assert just_below.outcome == "completed" and len(just_below.t) == 5
+
+
+def test_a_controller_exception_keeps_its_traceback_in_the_statistics():
+    rec = simulate(_Constant(0.0, raise_at=0.05), _Scripted([0.0] * 10), [0, 0.01, 0, 0], 1.0, 0.02)
+    assert rec.failure_reason == "controller raised RuntimeError: solver exploded"
+    np.testing.assert_array_equal(rec.t, [k * 0.02 for k in range(4)])  # raised at the fourth call, t = 0.06 s
+    tb = rec.statistics["traceback"]
+    assert tb.startswith("Traceback") and "RuntimeError: solver exploded" in tb
+    assert list(rec.extra) == ["probe"] and rec.statistics["steps"] == 3
+    first = simulate(_Constant(0.0, raise_at=0.0), _Scripted([0.0]), [0, 0, 0, 0], 1.0, 0.02)
+    assert first.mode == ["none"] and list(first.u) == [0.0] and first.statistics["solve_time_max_s"] == 0.0
+
+
+@pytest.mark.parametrize("duration, sample_time", [(0.0, 0.01), (1.0, 0.0), (-1.0, 0.01), (1.0, -0.01)])
+def test_duration_and_sample_time_must_both_be_positive(duration, sample_time):
+    with pytest.raises(ValueError, match=f"^need positive duration and sample_time, got {duration}, {sample_time}$"):
+        simulate(_Constant(), _Scripted([]), [0, 0, 0, 0], duration, sample_time)
+
+
+def test_the_saved_files_are_exactly_these_bytes_and_load_back(tmp_path):
+    """The CSV written by hand: no index column, 17 significant digits without trailing zeros
+    ('%.17g': 0.1 as 0.10000000000000001, 1e-20 with a lower-case exponent), the force column; the JSON sorted and
+    indented by 2; the metadata's folder is made even when it is not the CSV's. Everything,
+    force included, reads back exactly."""
+    x = np.array([[0.0, 0.25, 1e-20, -2.0], [1.0, 0.1, 3.0, 4.0]])
+    rec = RunRecord(np.array([0.0, 0.5]), x, np.array([1.5, -2.0]), ["lqr", "nmpc"], np.array([0.0, 40.0]), "completed")
+    rec.statistics = {"steps": 1}
+    csv, meta = tmp_path / "traj" / "r.csv", tmp_path / "meta" / "deep" / "r.json"
+    rec.save(csv, meta, meta={"case": "x"})
+    assert csv.read_text() == (
+        "t,y,theta,ydot,thetadot,u,mode,force\n0,0,0.25,9.9999999999999995e-21,-2,1.5,lqr,0\n0.5,1,0.10000000000000001,3,4,-2,nmpc,40\n"
+    )
+    assert meta.read_text().splitlines() == [
+        "{",
+        '  "case": "x",',
+        '  "failure_reason": "",',
+        '  "outcome": "completed",',
+        '  "statistics": {',
+        '    "steps": 1',
+        "  }",
+        "}",
+    ]
+    assert meta.read_text().endswith("}\n")
+    back = RunRecord.load(csv, meta)
+    for a, b in ((back.t, rec.t), (back.x, rec.x), (back.u, rec.u), (back.force, rec.force)):
+        np.testing.assert_array_equal(a, b)
+
+
+def test_integral_trajectories_load_as_floats_and_a_metadata_file_without_outcome_is_completed(tmp_path):
+    """Columns that pandas reads as integers (every value written as an integer) still load as
+    float arrays; a metadata file that names no outcome means a completed run."""
+    n = 3
+    rec = RunRecord(np.arange(n) * 1.0, np.ones((n, 4)), np.zeros(n), ["lqr"] * n, np.zeros(n), "failed")
+    rec.save(tmp_path / "r.csv")
+    (tmp_path / "m.json").write_text('{"statistics": {"steps": 2}}')
+    back = RunRecord.load(tmp_path / "r.csv", tmp_path / "m.json")
+    assert (back.t.dtype, back.x.dtype) == (np.float64, np.float64)
+    assert (back.outcome, back.failure_reason, back.statistics) == ("completed", "", {"steps": 2})

@@ -198,10 +198,11 @@ def test_noisy_measurement_adds_the_seeded_noise_and_delegates():
     class Seen(LQRController):
         def make_step(self, t, x):
             self.seen.append(np.array(x))
+            self.times.append(t)
             return super().make_step(t, x)
 
     inner = Seen(Parameters(), 60.0)
-    inner.seen = []
+    inner.seen, inner.times = [], []
     sd = np.array([0.0, 0.01, 0.5, 2.0])
     seed = np.random.SeedSequence(7, spawn_key=(3,))
     noisy = NoisyMeasurement(inner, sd, seed)
@@ -211,6 +212,7 @@ def test_noisy_measurement_adds_the_seeded_noise_and_delegates():
     expected = [x + sd * rng.standard_normal(4) for _ in range(5)]
     us = [noisy.make_step(0.02 * k, x)[0] for k in range(5)]
     np.testing.assert_array_equal(np.array(inner.seen), np.array(expected))
+    assert inner.times == [0.02 * k for k in range(5)]  # the sample times pass through
     assert us == [max(-60.0, min(60.0, inner.control_law(m))) for m in expected]  # the law of the noisy state
     assert noisy.statistics() == inner.statistics() == {"lqr_steps": 5}
     noisy.reset()
@@ -239,3 +241,92 @@ def test_three_samples_are_enough_to_recover():
     short = RunRecord(t[:2], x[:2], np.zeros(2), ["lqr"] * 2, np.zeros(2), "completed")
     assert not is_recovered(short, theta0, MetricSettings())
     assert run_indices(short, theta0, MetricSettings()) is None
+
+
+def test_case_settings_merge_the_threshold_into_the_hybrid_overrides_and_name_the_case():
+    """theta_sw joins the case's other hybrid overrides (hysteresis kept), the other sections
+    apply too; a bad override is an error naming the case by its label, else its controller."""
+    from hybridbalance.config import ConfigError
+    from hybridbalance.experiment import case_settings
+    from hybridbalance.settings import Settings
+
+    case = Case(
+        controller="hybrid",
+        theta0_deg=5.0,
+        theta_sw=0.3,
+        overrides={"hybrid": {"hysteresis": 0.01}, "simulation": {"u_max": 40.0}},
+    )
+    s = case_settings(case, Settings())
+    assert (s.hybrid.theta_sw, s.hybrid.hysteresis, s.simulation.u_max) == (0.3, 0.01, 40.0)
+    bad = {"simulation": {"u_maxx": 1.0}}
+    with pytest.raises(ConfigError, match="case 'tilt' overrides"):
+        case_settings(Case(controller="lqr", theta0_deg=5.0, overrides=bad, label="tilt"), Settings())
+    with pytest.raises(ConfigError, match="case 'lqr' overrides"):
+        case_settings(Case(controller="lqr", theta0_deg=5.0, overrides=bad), Settings())
+
+
+def test_plant_model_scales_mass_and_length_by_hand():
+    from hybridbalance.experiment import plant_model
+    from hybridbalance.model import Parameters
+    from hybridbalance.settings import Settings
+
+    p0 = Parameters()
+    case = Case(controller="lqr", theta0_deg=5.0, mass_factor=0.9, length_factor=1.25)
+    params, options = plant_model(case, Settings())
+    assert (params.m_b, params.m_h, params.L) == (p0.m_b * 0.9, p0.m_h * 0.9, p0.L * 1.25)
+    assert (params.J_p, params.m_w) == (p0.J_p, p0.m_w) and options == Settings().model
+
+
+def test_mass_adaptive_hybrid_uses_eq45_of_the_plant_mass_unless_the_case_sets_theta_sw():
+    """rho_m = 0.9: theta_sw = a + 0.9 b from the settings' own a and b (1 deg start: LQR only,
+    no NMPC is built); a case's own theta_sw wins over the adaptive one."""
+    from hybridbalance.settings import HybridSettings
+
+    h = HybridSettings()
+    cfg = {"hybrid": {"mass_adaptive": True}}
+    rec = run_case(Case(controller="hybrid", theta0_deg=1.0, duration=0.04, mass_factor=0.9), cfg)
+    eq45 = h.adaptive_intercept + 0.9 * h.adaptive_slope
+    assert rec.statistics["controller_theta_sw"] == pytest.approx(eq45, rel=1e-12)
+    own = run_case(Case(controller="hybrid", theta0_deg=1.0, duration=0.04, mass_factor=0.9, theta_sw=0.3), cfg)
+    assert own.statistics["controller_theta_sw"] == 0.3
+
+
+def test_a_noisy_case_is_the_closed_loop_of_the_seeded_noisy_measurement():
+    """run_case with noise equals the loop built by hand: the LQR wrapped in NoisyMeasurement
+    with SeedSequence(entropy, spawn_key=rest of the seed), on the ODE plant; and differs from
+    the noise-free run."""
+    from hybridbalance.controllers import make_controller
+    from hybridbalance.experiment import NoisyMeasurement
+    from hybridbalance.model import ModelOptions, Parameters
+    from hybridbalance.plants.ode import ODEPlant
+    from hybridbalance.settings import Settings
+    from hybridbalance.simulate import simulate
+
+    sd, seed = (0.001, 0.01, 0.01, 0.05), (7, 3, 5)
+    case = Case(controller="lqr", theta0_deg=10.0, duration=0.2, noise_sd=sd, noise_seed=seed)
+    rec = run_case(case, CFG)
+    s, p = Settings(), Parameters()
+    ctrl = NoisyMeasurement(
+        make_controller("lqr", s, p, ModelOptions()), sd, np.random.SeedSequence(7, spawn_key=(3, 5))
+    )
+    x0 = [0.0, math.radians(10.0), 0.0, 0.0]
+    by_hand = simulate(ctrl, ODEPlant(p, ModelOptions(), s.simulation.max_substep), x0, 0.2, s.simulation.sample_time)
+    np.testing.assert_array_equal(rec.x, by_hand.x)
+    np.testing.assert_array_equal(rec.u, by_hand.u)
+    clean = run_case(Case(controller="lqr", theta0_deg=10.0, duration=0.2), CFG)
+    assert np.max(np.abs(clean.u - rec.u)) > 1e-3
+
+
+def test_run_indices_use_the_given_initial_angle_and_the_outcome():
+    """theta0 = 20 deg gives the 1 deg band (5 %), which a record starting at 10 deg enters at
+    t = 1 s; the same record failed has no settling time."""
+    from hybridbalance.experiment import run_indices
+
+    t = np.arange(5.0)
+    x = np.zeros((5, 4))
+    x[:, 1] = np.radians([10.0, 0.8, 0.8, 0.8, 0.8])
+    rec = RunRecord(t, x, np.zeros(5), ["lqr"] * 5, np.zeros(5), "completed")
+    idx = run_indices(rec, math.radians(20.0), MetricSettings())
+    assert idx.tolerance_band_deg == pytest.approx(1.0) and idx.settling_time_s is not None
+    failed = RunRecord(t, x, np.zeros(5), ["lqr"] * 5, np.zeros(5), "failed")
+    assert run_indices(failed, math.radians(20.0), MetricSettings()).settling_time_s is None

@@ -90,14 +90,16 @@ class RunRecord:
                 "statistics": self.statistics,
                 **(meta or {}),
             }
-            Path(meta_path).write_text(json.dumps(payload, indent=2, sort_keys=True, default=_json_default) + "\n")
+            meta_path = Path(meta_path)
+            meta_path.parent.mkdir(parents=True, exist_ok=True)
+            meta_path.write_text(json.dumps(payload, indent=2, sort_keys=True, default=_json_default) + "\n")
 
     @classmethod
     def load(cls, csv_path: str | Path, meta_path: str | Path | None = None) -> RunRecord:
         import pandas as pd
 
         df = pd.read_csv(csv_path, keep_default_na=False)
-        meta = json.loads(Path(meta_path).read_text()) if meta_path else {"outcome": "completed"}
+        meta = json.loads(Path(meta_path).read_text()) if meta_path else {}
         known = set(TRAJECTORY_COLUMNS)
         return cls(
             t=df["t"].to_numpy(float),

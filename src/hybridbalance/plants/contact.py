@@ -103,8 +103,6 @@ class ContactPlant:
         self.settings = ContactSettings(
             self.mu, self.max_substep, int(self.iterations), self.collision_slop, self.slip_threshold
         )
-        self.t = 0.0
-        self.state = np.zeros(4)
         self.reset(np.zeros(4))
 
     # -- construction -------------------------------------------------------------------
@@ -146,7 +144,6 @@ class ContactPlant:
         space.add(wheel, wheel_shape, body, pivot)
 
         self.space, self.wheel, self.body, self.wheel_shape, self.pivot = space, wheel, body, wheel_shape, pivot
-        self._wheel_angle0 = wheel.angle
         self._y0 = y
         self.t = float(t0)
         self._substeps = 0
@@ -169,8 +166,9 @@ class ContactPlant:
         return self.wheel.velocity.x + self.wheel.angular_velocity * self.params.r
 
     def slip_distance(self) -> float:
-        """Wheel-ground offset: axle travel minus rolled distance, ``y - y0 + r (phi - phi0)`` (m)."""
-        return (self.wheel.position.x - self._y0) + self.params.r * (self.wheel.angle - self._wheel_angle0)
+        """Wheel-ground offset: axle travel minus rolled distance, ``y - y0 + r phi`` (m), with the
+        wheel angle ``phi`` counted from 0 at the last reset (a fresh body)."""
+        return (self.wheel.position.x - self._y0) + self.params.r * self.wheel.angle
 
     def mechanical_energy(self) -> float:
         """Kinetic plus gravitational energy of both bodies from pymunk's own state (J)."""
@@ -212,7 +210,6 @@ class ContactPlant:
         tau = 2.0 * float(u)
         thr = self.settings.slip_threshold
         wheel, body, space = self.wheel, self.body, self.space
-        h = self.settings.max_substep
         for a, b in zip(cuts[:-1], cuts[1:]):
             n = max(1, math.ceil((b - a) / self.settings.max_substep - 1e-9))
             h = (b - a) / n
