@@ -199,7 +199,7 @@ def test_load_without_metadata_or_force_column_takes_the_defaults(tmp_path):
 
 class _Scripted:
     """Plant whose pitch after step j is ``thetas[j]`` (or raises there, for ``"raise"``); y
-    integrates the input it was given; step_info reports 10 per step taken."""
+    integrates the input it was given; step_info reports 10 per step taken, an integer."""
 
     name = "scripted"
 
@@ -207,6 +207,7 @@ class _Scripted:
         self.thetas, self.inputs = thetas, []
 
     def reset(self, x0, t0=0.0):
+        self.x0_dtype = x0.dtype  # a plant may integrate in place on the array it is given
         self.state, self.t, self.inputs = np.array(x0, float), t0, []
 
     def make_step(self, u, dt, disturbance):
@@ -220,7 +221,7 @@ class _Scripted:
         return self.state.copy()
 
     def step_info(self):
-        return {"probe": 10.0 * len(self.inputs)}
+        return {"probe": 10 * len(self.inputs)}
 
     def statistics(self):
         return {"kind": "scripted"}
@@ -229,7 +230,7 @@ class _Scripted:
 class _Scripted_law(_Constant):
     """Input k + 1 at sample k with the given modes, solve times, iterations and fallbacks."""
 
-    MODES = ("a", "a", "b", "a")
+    MODES = ("a", "b", "a", "c")
 
     def make_step(self, t, x):
         k = len(self.calls)
@@ -244,15 +245,15 @@ def _fake_clock(monkeypatch):
 
     import hybridbalance.simulate as sim
 
-    ticks = iter(range(1000))
+    ticks = iter(range(100, 1000))
     monkeypatch.setattr(sim, "time", types.SimpleNamespace(perf_counter=lambda: float(next(ticks))))
 
 
 def test_a_complete_run_records_every_sample_and_its_statistics_by_hand(monkeypatch):
     """4 samples of 0.25 s (0.9 s rounds to 4 samples), a step force of 3 N from 0.5 s: the plant
     gets each input for one sample, the controller sees each state at its sample time; the last
-    row repeats the last input and mode; plant diagnostics start with the initial state's;
-    statistics counted by hand (switches a-a-b-a-a: 2; fallbacks 2; solve times 2.875 s in all,
+    row repeats the last input and mode; plant diagnostics start with the initial state's, as
+    floats; statistics counted by hand (switches a-b-a-c-c: 3; fallbacks 2; solve times 2.875 s in all,
     2.0 s the longest; 10 iterations); one clock reading per tick: 4 s in the controller, 9 s in all."""
     from hybridbalance.disturbances import StepDisturbance
 
@@ -267,14 +268,15 @@ def test_a_complete_run_records_every_sample_and_its_statistics_by_hand(monkeypa
     np.testing.assert_array_equal(rec.x[:, 0], [0.5, 0.75, 1.25, 2.0, 3.0])
     np.testing.assert_array_equal(rec.theta, [0.0, 0.1, 0.2, 0.3, 0.4])
     np.testing.assert_array_equal(rec.u, [1.0, 2.0, 3.0, 4.0, 4.0])
-    assert rec.mode == ["a", "a", "b", "a", "a"]
+    assert rec.mode == ["a", "b", "a", "c", "c"]
     np.testing.assert_array_equal(rec.force, [0.0, 0.0, 3.0, 3.0, 3.0])
     assert list(rec.extra) == ["probe"]
     np.testing.assert_array_equal(rec.extra["probe"], [0.0, 10.0, 20.0, 30.0, 40.0])
+    assert rec.extra["probe"].dtype == np.float64
     assert rec.statistics == {
         "controller": "const",
         "steps": 4,
-        "mode_switches": 2,
+        "mode_switches": 3,
         "fallbacks": 2,
         "solve_time_total_s": 2.875,
         "solve_time_max_s": 2.0,
@@ -289,18 +291,21 @@ def test_a_complete_run_records_every_sample_and_its_statistics_by_hand(monkeypa
 def test_a_plant_exception_ends_the_run_at_the_last_state(monkeypatch):
     """The plant raises in the third sample: the trajectory ends at the second state, the input
     and mode of the failed sample are dropped (the last row repeats the second's), the force is
-    the disturbance's at the last time; the controller's three steps are counted."""
+    the disturbance's at the last time; the controller's three steps are counted. An initial
+    state of integers reaches the plant as floats."""
     from hybridbalance.disturbances import StepDisturbance
 
-    rec = simulate(_Scripted_law(), _Scripted([0.1, 0.2, "raise"]), [0, 0, 0, 0], 1.0, 0.25, StepDisturbance(3.0, 0.5))
+    plant = _Scripted([0.1, 0.2, "raise"])
+    rec = simulate(_Scripted_law(), plant, [0, 0, 0, 0], 1.0, 0.25, StepDisturbance(3.0, 0.5))
+    assert plant.x0_dtype == np.float64
     assert (rec.outcome, rec.failure_reason) == ("failed", "plant raised RuntimeError: boom")
     np.testing.assert_array_equal(rec.t, [0.0, 0.25, 0.5])
     np.testing.assert_array_equal(rec.u, [1.0, 2.0, 2.0])
-    assert rec.mode == ["a", "a", "a"]
+    assert rec.mode == ["a", "b", "b"]
     np.testing.assert_array_equal(rec.force, [0.0, 0.0, 3.0])
     np.testing.assert_array_equal(rec.extra["probe"], [0.0, 10.0, 20.0])
     st = rec.statistics
-    assert (st["steps"], st["mode_switches"], st["fallbacks"], st["iterations_total"]) == (3, 0, 2, 6)
+    assert (st["steps"], st["mode_switches"], st["fallbacks"], st["iterations_total"]) == (3, 1, 2, 6)
     assert "traceback" not in st
 
 
@@ -309,7 +314,7 @@ def test_a_non_finite_state_is_not_recorded():
     assert (rec.outcome, rec.failure_reason) == ("failed", "state became non-finite at t=0.7500 s")
     np.testing.assert_array_equal(rec.t, [0.0, 0.25, 0.5])
     np.testing.assert_array_equal(rec.u, [1.0, 2.0, 2.0])
-    assert rec.mode == ["a", "a", "a"] and np.all(np.isfinite(rec.x))
+    assert rec.mode == ["a", "b", "b"] and np.all(np.isfinite(rec.x))
     np.testing.assert_array_equal(rec.extra["probe"], [0.0, 10.0, 20.0])
 
 
@@ -324,7 +329,7 @@ def test_reaching_the_overturn_angle_ends_the_run_with_that_state(sign):
     assert (rec.outcome, rec.failure_reason) == ("failed", "overturned: |theta| reached 30.0 deg at t=0.5000 s")
     np.testing.assert_array_equal(rec.theta, [0.0, 0.1 * sign, angle * sign])
     np.testing.assert_array_equal(rec.u, [1.0, 2.0, 2.0])
-    assert rec.mode == ["a", "a", "a"]
+    assert rec.mode == ["a", "b", "b"]
     just_below = simulate(
         _Scripted_law(), _Scripted([0.1, np.nextafter(angle, 0.0), 0.0, 0.0]), [0, 0, 0, 0], 1.0, 0.25, None, angle
     )
@@ -387,3 +392,24 @@ def test_integral_trajectories_load_as_floats_and_a_metadata_file_without_outcom
     back = RunRecord.load(tmp_path / "r.csv", tmp_path / "m.json")
     assert (back.t.dtype, back.x.dtype) == (np.float64, np.float64)
     assert (back.outcome, back.failure_reason, back.statistics) == ("completed", "", {"steps": 2})
+
+
+def test_the_traceback_of_a_controller_crash_keeps_three_frames():
+    """A crash four calls deep: the statistics keep the loop's frame and the two below it."""
+
+    class Deep(_Constant):
+        def make_step(self, t, x):
+            return self.one()
+
+        def one(self):
+            return self.two()
+
+        def two(self):
+            return self.three()
+
+        def three(self):
+            raise RuntimeError("deep")
+
+    tb = simulate(Deep(), _Scripted([]), [0, 0, 0, 0], 0.1, 0.02).statistics["traceback"]
+    frames = [line for line in tb.splitlines() if line.startswith("  File ")]
+    assert len(frames) == 3 and "in one" in frames[-1] and "RuntimeError: deep" in tb

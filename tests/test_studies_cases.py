@@ -278,14 +278,14 @@ def test_plant_model_scales_mass_and_length_by_hand():
 
 
 def test_mass_adaptive_hybrid_uses_eq45_of_the_plant_mass_unless_the_case_sets_theta_sw():
-    """rho_m = 0.9: theta_sw = a + 0.9 b from the settings' own a and b (1 deg start: LQR only,
-    no NMPC is built); a case's own theta_sw wins over the adaptive one."""
+    """rho_m = 0.9: theta_sw = a + 0.9 b with the config's a (0.25 rad, not the default) and the
+    default b (1 deg start: LQR only, no NMPC is built); a case's own theta_sw wins over the
+    adaptive one."""
     from hybridbalance.settings import HybridSettings
 
-    h = HybridSettings()
-    cfg = {"hybrid": {"mass_adaptive": True}}
+    cfg = {"hybrid": {"mass_adaptive": True, "adaptive_intercept": 0.25}}
     rec = run_case(Case(controller="hybrid", theta0_deg=1.0, duration=0.04, mass_factor=0.9), cfg)
-    eq45 = h.adaptive_intercept + 0.9 * h.adaptive_slope
+    eq45 = 0.25 + 0.9 * HybridSettings().adaptive_slope
     assert rec.statistics["controller_theta_sw"] == pytest.approx(eq45, rel=1e-12)
     own = run_case(Case(controller="hybrid", theta0_deg=1.0, duration=0.04, mass_factor=0.9, theta_sw=0.3), cfg)
     assert own.statistics["controller_theta_sw"] == 0.3
@@ -330,3 +330,8 @@ def test_run_indices_use_the_given_initial_angle_and_the_outcome():
     assert idx.tolerance_band_deg == pytest.approx(1.0) and idx.settling_time_s is not None
     failed = RunRecord(t, x, np.zeros(5), ["lqr"] * 5, np.zeros(5), "failed")
     assert run_indices(failed, math.radians(20.0), MetricSettings()).settling_time_s is None
+
+
+def test_a_case_without_duration_runs_for_the_configured_duration():
+    rec = run_case(Case(controller="lqr", theta0_deg=5.0), {"simulation": {"duration": 0.1, "sample_time": 0.02}})
+    np.testing.assert_allclose(rec.t, [0.0, 0.02, 0.04, 0.06, 0.08, 0.1], rtol=0, atol=1e-15)

@@ -215,7 +215,7 @@ def simulate(
         ts.append((k + 1) * sample_time)
         xs.append(np.asarray(x_next, float))
         for key, val in plant.step_info().items():
-            extras.setdefault(key, []).append(val)
+            extras[key].append(val)  # a plant reports the same diagnostics at every sample
         if abs(x_next[1]) >= overturn_angle:
             outcome, reason = (
                 "failed",
@@ -235,7 +235,7 @@ def simulate(
     for key, vals in extras.items():
         extra_arrays[key] = np.asarray(vals[: len(ts)], float)
     st = np.asarray(solve_times, float)
-    switches = sum(1 for a, b in zip(modes[:-1], modes[1:]) if a != b)
+    switches = sum(1 for a, b in zip(modes, modes[1:]) if a != b)
     stats: dict[str, Any] = {
         "controller": controller.name,
         "steps": len(solve_times),
