@@ -413,3 +413,18 @@ def test_the_traceback_of_a_controller_crash_keeps_three_frames():
     tb = simulate(Deep(), _Scripted([]), [0, 0, 0, 0], 0.1, 0.02).statistics["traceback"]
     frames = [line for line in tb.splitlines() if line.startswith("  File ")]
     assert len(frames) == 3 and "in one" in frames[-1] and "RuntimeError: deep" in tb
+
+
+def test_the_controller_sees_float_states_whatever_the_plant_returns():
+    """A plant returning its state as a list of integers: the controller gets float64 arrays
+    and the trajectory holds the same values."""
+
+    class Whole(_Scripted):
+        def make_step(self, u, dt, disturbance):
+            return [int(v) for v in super().make_step(u, dt, disturbance)]
+
+    ctrl = _Scripted_law()
+    rec = simulate(ctrl, Whole([0.0, 1.0, 1.0, 0.0]), [0.0, 0.0, 0.0, 0.0], 1.0, 0.25)
+    assert [x.dtype for _, x in ctrl.calls] == [np.float64] * 4
+    np.testing.assert_array_equal(rec.x[:, 0], [0.0, 0.0, 0.0, 1.0, 2.0])  # int(0.25), int(0.75), int(1.5), int(2.5)
+    np.testing.assert_array_equal(rec.theta, [0.0, 0.0, 1.0, 1.0, 0.0])
