@@ -99,14 +99,16 @@ class RunRecord:
                 "statistics": self.statistics,
                 **(meta or {}),
             }
-            Path(meta_path).write_text(json.dumps(payload, indent=2, sort_keys=True, default=_json_default) + "\n")
+            meta_path = Path(meta_path)
+            meta_path.parent.mkdir(parents=True, exist_ok=True)
+            meta_path.write_text(json.dumps(payload, indent=2, sort_keys=True, default=_json_default) + "\n")
 
     @classmethod
     def load(cls, csv_path: str | Path, meta_path: str | Path | None = None) -> RunRecord:
         import pandas as pd
 
         df = pd.read_csv(csv_path, keep_default_na=False)
-        meta = json.loads(Path(meta_path).read_text()) if meta_path else {"outcome": "completed"}
+        meta = json.loads(Path(meta_path).read_text()) if meta_path else {}
         known = set(TRAJECTORY_COLUMNS)
 
         def num(c: str) -> np.ndarray:  # an empty cell is the NaN save() wrote; "mode" keeps its text
@@ -233,7 +235,7 @@ def simulate(
         ts.append((k + 1) * sample_time)
         xs.append(np.asarray(x_next, float))
         for key, val in plant.step_info().items():
-            extras.setdefault(key, []).append(val)
+            extras[key].append(val)  # a plant reports the same diagnostics at every sample
         if abs(x_next[1]) >= overturn_angle:
             outcome, reason = (
                 "failed",
@@ -253,7 +255,7 @@ def simulate(
     for key, vals in extras.items():
         extra_arrays[key] = np.asarray(vals[: len(ts)], float)
     st = np.asarray(solve_times, float)
-    switches = sum(1 for a, b in zip(modes[:-1], modes[1:]) if a != b)
+    switches = sum(1 for a, b in zip(modes, modes[1:]) if a != b)
     stats: dict[str, Any] = {
         "controller": controller.name,
         "steps": len(solve_times),
