@@ -59,6 +59,7 @@ GROUPS: dict[str, tuple[list[str], list[str]]] = {
             "tests/test_simulate.py",
             "tests/test_studies_cases.py",
             "tests/test_cli.py",
+            "tests/test_run_files.py",
         ],
     ),
     "config": (
