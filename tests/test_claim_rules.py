@@ -695,6 +695,7 @@ PATTERN = "the paper's pattern (SMC 35-40 deg, hybrid >= 45 deg)"
         ),
         # a limit that does not grow with the bound is not said to grow
         ((30.0, 50.0, 45.0), (40.0, 50.0, 60.0), f"no swept torque bound gives {PATTERN}."),
+        ((30.0, 50.0, 50.0), (40.0, 50.0, 60.0), f"no swept torque bound gives {PATTERN}."),  # equal: no growth
     ],
 )
 def test_claim8_torque_sweep_says_where_the_pattern_holds(tmp_path, repo, smc, hybrid, says):
@@ -717,12 +718,13 @@ def test_claim8_torque_sweep_quotes_a_text_cell_and_a_missing_row_as_such(tmp_pa
         {"controller": "smc", "u_max_Nm": 40.0, "recoverable_angle_deg": "below the bracket"},
         {"controller": "hybrid", "u_max_Nm": 40.0, "recoverable_angle_deg": 40.0},
         {"controller": "smc", "u_max_Nm": 80.0, "recoverable_angle_deg": 38.0},
+        {"controller": "hybrid", "u_max_Nm": 120.0, "recoverable_angle_deg": 61.0},
     ]
     t7 = _table7(repo, smc_40="stable", smc_45="stable")
     c = _claim(tmp_path, repo, 8, table7_recoverability=t7, recoverable_angle_vs_torque=sweep)
     assert (
-        "(40 N m: SMC below the bracket, hybrid 40.0 deg; 80 N m: SMC 38.0, hybrid no row deg): no swept torque "
-        f"bound gives {PATTERN}." in c["reason"]
+        "(40 N m: SMC below the bracket, hybrid 40.0 deg; 80 N m: SMC 38.0, hybrid no row deg; 120 N m: SMC no "
+        f"row, hybrid 61.0 deg): no swept torque bound gives {PATTERN}." in c["reason"]
     ), c["reason"]
 
 
@@ -805,6 +807,11 @@ def test_claim9_a_peak_at_the_threshold_is_not_below_it(tmp_path, repo):
 def test_claim9_an_unmeasured_peak_is_not_below_the_threshold(tmp_path, repo):
     c = _claim(tmp_path, repo, 9, pulse_disturbance=_pulses((5.12,) * 4, peak=(3.0, 4.0, "failed", 5.0)))
     assert c["reason"] == PULSE_CHOICES
+
+
+def test_claim9_quotes_the_distinct_recovery_times_to_the_millisecond(tmp_path, repo):
+    c = _claim(tmp_path, repo, 9, pulse_disturbance=_pulses((1.2341, 1.2344, 2.0, 2.0)))
+    assert c["reason"].endswith("studies.pulse.recovery_band_fraction): 1.234/2 s."), c["reason"]
 
 
 def test_claim9_needs_every_pulse_of_the_paper(tmp_path, repo):

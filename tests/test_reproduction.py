@@ -628,18 +628,21 @@ def test_peak_inputs_are_the_largest_applied_magnitude_of_each_run(tmp_path):
 
 
 def test_claim6_quotes_the_measured_peak_input_of_every_large_angle_run(tmp_path, repo):
+    # an NMPC plan ends within its solver's tolerance of the bound: within 1e-9 relative counts as at it
     runs = [
         _save_run(tmp_path, "lqr", 35.0, ["lqr"] * 3, 0, u=[-80.0, 12.5, 3.0, 3.0]),
         _save_run(tmp_path, "hybrid", 35.0, ["nmpc", "lqr", "lqr"], 4, u=[79.9, 1.0, 0.0, 0.0]),
+        _save_run(tmp_path, "nmpc", 35.0, ["nmpc"] * 3, 4, u=[80.0 * (1 - 1e-9), 1.0, 0.0, 0.0]),
     ]
     cfg = {"simulation": {"u_max": 80.0, "sample_time": 0.02}}
     t5 = pd.read_csv(repo / "config/paper/table5_large_angle.csv", dtype=str, keep_default_na=False)
     res = _tables(tmp_path)
     t5.to_csv(res / "tables" / "table5_large_angle.csv", index=False)
     reason = _claim(evaluate_claims(res, repo / "config/paper", cfg, runs), 6)["reason"]
-    assert reason.endswith(
-        "Largest applied |u| per run (N m): hybrid 35 deg 79.9; lqr 35 deg 80.0; 1 of 2 runs reach the bound "
-        "u_max = 80 N m."
+    assert reason == (  # the paper's own Table 5: the same ranking
+        "Same ranking. u_max = 80.0 N m and sample time 0.02 s are our choices (paper silent); Eq. 39 weights "
+        "the wheel position y with 500 against pitch 1000, no terminal term. Largest applied |u| per run (N m): "
+        "hybrid 35 deg 79.9; lqr 35 deg 80.0; nmpc 35 deg 80.0; 2 of 3 runs reach the bound u_max = 80 N m."
     ), reason
 
 

@@ -360,14 +360,14 @@ def _c6(inp: _Inputs) -> Claim:
             + ", ".join(f"{c} {_fmt(v, 3) if v is not None else NOT_SETTLED}" for c, v in sorted(ts.items()))
         )
     verdict = "reproduced" if all(wins) else ("partly" if any(wins) else "not reproduced")
-    peaks = peak_inputs(inp.runs) if inp.runs else None
+    peaks = peak_inputs(inp.runs)
     u_max = _num(inp.setting("simulation.u_max"))
     reason = (
         ("Same ranking. " if all(wins) else "")
         + _setting_note(inp)
         + (f"; Eq. 39 weights the wheel position y with {q[0]} against pitch {q[1]}, no terminal term.")
     )
-    if peaks is not None and not peaks.empty and u_max is not None:
+    if not peaks.empty and u_max is not None:
         at_bound = peaks[peaks["max_abs_u_Nm"] >= u_max * (1 - 1e-9)]
         reason += (
             " Largest applied |u| per run (N m): "
@@ -654,12 +654,11 @@ def peak_inputs(runs: Sequence[tuple[str | Path, str | Path]]) -> pd.DataFrame:
     rows = []
     for csv_path, meta_path in runs:
         rec, case = load_run(csv_path, meta_path)
-        u = np.abs(np.asarray(rec.u, dtype=float))
         rows.append(
             {
                 "initial_angle_deg": float(case.theta0_deg),
                 "controller": case.controller,
-                "max_abs_u_Nm": float(np.nanmax(u)) if u.size else math.nan,
+                "max_abs_u_Nm": float(np.nanmax(np.abs(rec.u))),  # a saved run has at least its first row
             }
         )
     return pd.DataFrame(rows, columns=["initial_angle_deg", "controller", "max_abs_u_Nm"])
@@ -875,7 +874,7 @@ def side_by_side(name: str, results: Path, paper: Path, keys: list[str]) -> pd.D
         f = pd.to_numeric(col, errors="coerce")
         return f if f.notna().all() else col
 
-    return merged.sort_values(keys, key=by_value, kind="stable").reset_index(drop=True)
+    return merged.sort_values(keys, key=by_value).reset_index(drop=True)  # keys are unique: no ties
 
 
 def _md_table(df: pd.DataFrame) -> str:
