@@ -40,7 +40,7 @@ def test_save_writes_what_pandas_writes_and_reads_back_exactly(tmp_path, seed):
     rng = np.random.default_rng(seed)
     rec = _record(rng, int(rng.integers(1, 40)), ["lqr", "nmpc", 'a "quoted", mode', ""])
     rec.save(tmp_path / "run.csv", tmp_path / "run.json")
-    assert (tmp_path / "run.csv").read_text() == _pandas_csv(rec)
+    assert (tmp_path / "run.csv").read_bytes() == _pandas_csv(rec).encode()  # bytes: read_text hides \r\n
     back = RunRecord.load(tmp_path / "run.csv", tmp_path / "run.json")
     np.testing.assert_array_equal(back.x, rec.x)  # NaN == NaN here, signed zeros and infinities kept
     assert np.array_equal(np.signbit(back.x), np.signbit(rec.x))

@@ -111,8 +111,8 @@ class RunRecord:
         meta = json.loads(Path(meta_path).read_text()) if meta_path else {}
         known = set(TRAJECTORY_COLUMNS)
 
-        def num(c: str) -> np.ndarray:  # an empty cell is the NaN save() wrote; "mode" keeps its text
-            return pd.to_numeric(df[c].replace("", np.nan)).to_numpy(float)
+        def num(c: str) -> np.ndarray:  # to_numeric reads the empty cell save() writes for NaN
+            return pd.to_numeric(df[c]).to_numpy(float)
 
         return cls(
             t=num("t"),
