@@ -25,6 +25,14 @@ FAST = NMPCSettings(horizon=20)  # single solves and failure handling
 DEFAULT = NMPCSettings()  # closed loops: N_p = 20 is too short to recover (studies/horizon.py)
 
 
+class CrashingSolver:
+    """In place of a controller's CasADi solver: every call raises, as a crash inside CasADi does (it
+    has no ``stats``, so a controller that asks for them after the exception fails the test)."""
+
+    def call(self, args):
+        raise RuntimeError("solver crashed")
+
+
 def x0(deg):
     return np.array([0.0, math.radians(deg), 0.0, 0.0])
 
@@ -196,14 +204,7 @@ def test_failure_without_plan_uses_saturated_lqr():
 def test_exception_inside_casadi_is_an_outcome(monkeypatch):
     c = NMPCController(P, UMAX, DT, FAST)
 
-    class Boom:
-        def call(self, args):
-            raise RuntimeError("solver crashed")
-
-        def stats(self):
-            return {}
-
-    monkeypatch.setattr(c.problem, "solver", Boom())
+    monkeypatch.setattr(c.problem, "solver", CrashingSolver())
     try:
         u, info = c.make_step(0.0, x0(10))
     finally:
@@ -548,11 +549,7 @@ def test_a_solver_reporting_no_status_is_a_failure_with_no_iterations(monkeypatc
 def test_an_exception_costs_no_iterations(monkeypatch):
     c = NMPCController(P, UMAX, DT, FAST)
 
-    class Boom:
-        def call(self, args):
-            raise RuntimeError("solver crashed")
-
-    monkeypatch.setattr(c.problem, "solver", Boom())
+    monkeypatch.setattr(c.problem, "solver", CrashingSolver())
     try:
         _, info = c.make_step(0.0, x0(10))
     finally:
@@ -722,11 +719,7 @@ def test_a_bound_below_1_n_m_is_a_bound():
 def test_exceptions_are_counted_one_by_one(monkeypatch):
     c = NMPCController(P, UMAX, DT, FAST)
 
-    class Boom:
-        def call(self, args):
-            raise RuntimeError("solver crashed")
-
-    monkeypatch.setattr(c.problem, "solver", Boom())
+    monkeypatch.setattr(c.problem, "solver", CrashingSolver())
     try:
         for k in range(2):
             c.make_step(k * DT, x0(10))
@@ -744,11 +737,7 @@ def test_the_shifted_plan_fallback_needs_a_second_input_in_the_plan(N, monkeypat
     c.make_step(0.0, x0(5))
     _, U = c.predicted_plan()
 
-    class Boom:
-        def call(self, args):
-            raise RuntimeError("solver crashed")
-
-    monkeypatch.setattr(c.problem, "solver", Boom())
+    monkeypatch.setattr(c.problem, "solver", CrashingSolver())
     try:
         u, info = c.make_step(DT, x0(4))
     finally:

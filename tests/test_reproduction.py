@@ -16,6 +16,7 @@ from hybridbalance.reproduction import (
     CLAIM_COLUMNS,
     computation_verdict,
     evaluate_claims,
+    load_runs,
     nmpc_work,
     side_by_side,
     write_report,
@@ -620,7 +621,7 @@ def test_peak_inputs_are_the_largest_applied_magnitude_of_each_run(tmp_path):
         _save_run(tmp_path, "lqr", 35.0, ["lqr"] * 3, 0, u=[-80.0, 12.5, 3.0, 3.0]),
         _save_run(tmp_path, "nmpc", 40.0, ["nmpc"] * 3, 9, u=[50.0, -61.25, 0.0, 0.0]),
     ]
-    assert peak_inputs(runs).to_dict("records") == [
+    assert peak_inputs(load_runs(runs)).to_dict("records") == [
         {"initial_angle_deg": 35.0, "controller": "lqr", "max_abs_u_Nm": 80.0},
         {"initial_angle_deg": 40.0, "controller": "nmpc", "max_abs_u_Nm": 61.25},
     ]
@@ -663,7 +664,8 @@ def test_claim12_counts_saved_runs(tmp_path, repo):
         _save_run(tmp_path, "hybrid", 45.0, ["nmpc", "nmpc", "lqr", "lqr", "lqr"], 25),
         _save_run(tmp_path, "lqr", 45.0, ["lqr"] * 5, 0),
     ]
-    work = nmpc_work(runs[::-1])[::-1].reset_index(drop=True)  # other controllers' runs are skipped, not the end
+    # other controllers' runs are skipped, not the end
+    work = nmpc_work(load_runs(runs[::-1]))[::-1].reset_index(drop=True)
     assert work.to_dict("records") == [
         {
             "initial_angle_deg": 45.0,
@@ -750,3 +752,20 @@ def test_report_without_an_audit_ends_with_the_errata(tmp_path, repo):
     assert "## Paper audit" not in text and text.endswith(f"\n{last_erratum}\n\n")
     assert "Verdicts: reproduced: 0, partly: 0, not reproduced: 0, not testable: 14\n" in text
     assert "u_max = None N m and sample time None s are our choices" in text
+
+
+def test_each_saved_run_is_read_once_for_all_claims(tmp_path, repo, monkeypatch):
+    import hybridbalance.studies.cases as cases
+
+    runs = [
+        _save_run(tmp_path, "nmpc", 45.0, ["nmpc"] * 5, 40),
+        _save_run(tmp_path, "hybrid", 45.0, ["nmpc", "nmpc", "lqr", "lqr", "lqr"], 25),
+    ]
+    t5 = pd.read_csv(repo / "config/paper/table5_large_angle.csv", dtype=str, keep_default_na=False)
+    res = _tables(tmp_path)
+    t5.to_csv(res / "tables" / "table5_large_angle.csv", index=False)
+    read, load = [], cases.load_run
+    monkeypatch.setattr(cases, "load_run", lambda csv, meta: read.append(csv) or load(csv, meta))
+    claims = evaluate_claims(res, repo / "config/paper", {"simulation": {"u_max": 80.0}}, runs)
+    assert sorted(read) == sorted(csv for csv, _ in runs)
+    assert _claim(claims, 12)["verdict"] != "not testable" and "Largest applied" in _claim(claims, 6)["reason"]

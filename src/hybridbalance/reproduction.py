@@ -25,6 +25,7 @@ certificate measured.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
@@ -36,7 +37,7 @@ import pandas as pd
 
 from hybridbalance.reference import finite_float
 
-__all__ = ["CLAIM_COLUMNS", "Claim", "computation_verdict", "evaluate_claims", "nmpc_work", "write_report"]
+__all__ = ["CLAIM_COLUMNS", "Claim", "computation_verdict", "evaluate_claims", "load_runs", "nmpc_work", "write_report"]
 
 CLAIM_COLUMNS = ["claim_id", "source", "statement", "paper_value", "our_value", "verdict", "reason"]
 NOT_SETTLED = "not settled"
@@ -72,6 +73,10 @@ class _Inputs:
         self, results: Path, paper: Path, cfg: Mapping[str, Any], runs: Sequence[tuple[str | Path, str | Path]] = ()
     ):
         self.results, self.paper, self.cfg, self.runs = Path(results), Path(paper), cfg, list(runs)
+
+    @functools.cached_property
+    def loaded_runs(self) -> list[tuple[Any, Any]]:
+        return load_runs(self.runs)
 
     def table(self, name: str) -> pd.DataFrame:
         path = self.results / "tables" / f"{name}.csv"
@@ -360,7 +365,7 @@ def _c6(inp: _Inputs) -> Claim:
             + ", ".join(f"{c} {_fmt(v, 3) if v is not None else NOT_SETTLED}" for c, v in sorted(ts.items()))
         )
     verdict = "reproduced" if all(wins) else ("partly" if any(wins) else "not reproduced")
-    peaks = peak_inputs(inp.runs)
+    peaks = peak_inputs(inp.loaded_runs)
     u_max = _num(inp.setting("simulation.u_max"))
     reason = (
         ("Same ranking. " if all(wins) else "")
@@ -621,16 +626,21 @@ def _c11(inp: _Inputs) -> Claim:
     )
 
 
-def nmpc_work(runs: Sequence[tuple[str | Path, str | Path]]) -> pd.DataFrame:
-    """The NMPC's work in saved runs of NMPC alone and of the hybrid (counts, not times: they are the
-    same in every run): one row per run with ``initial_angle_deg, controller, outcome, nmpc_solves``
-    (samples whose input the NMPC produced, as in Table B1) and ``solver_iterations`` (NLP solver
-    iterations summed over the run; zero for LQR samples). Other controllers' runs are skipped."""
+def load_runs(runs: Sequence[tuple[str | Path, str | Path]]) -> list[tuple[Any, Any]]:
+    """Saved runs as ``(RunRecord, Case)`` pairs, each read once for every claim that uses it."""
     from hybridbalance.studies.cases import load_run
 
+    return [load_run(csv_path, meta_path) for csv_path, meta_path in runs]
+
+
+def nmpc_work(runs: Sequence[tuple[Any, Any]]) -> pd.DataFrame:
+    """The NMPC's work in saved runs (:func:`load_runs`) of NMPC alone and of the hybrid (counts, not
+    times: they are the same in every run): one row per run with ``initial_angle_deg, controller,
+    outcome, nmpc_solves`` (samples whose input the NMPC produced, as in Table B1) and
+    ``solver_iterations`` (NLP solver iterations summed over the run; zero for LQR samples). Other
+    controllers' runs are skipped."""
     rows = []
-    for csv_path, meta_path in runs:
-        rec, case = load_run(csv_path, meta_path)
+    for rec, case in runs:
         if case.controller not in ("nmpc", "hybrid"):
             continue
         rows.append(
@@ -647,13 +657,11 @@ def nmpc_work(runs: Sequence[tuple[str | Path, str | Path]]) -> pd.DataFrame:
     )
 
 
-def peak_inputs(runs: Sequence[tuple[str | Path, str | Path]]) -> pd.DataFrame:
-    """The largest applied |u| of each saved run: ``initial_angle_deg, controller, max_abs_u_Nm``."""
-    from hybridbalance.studies.cases import load_run
-
+def peak_inputs(runs: Sequence[tuple[Any, Any]]) -> pd.DataFrame:
+    """The largest applied |u| of each saved run (:func:`load_runs`): ``initial_angle_deg, controller,
+    max_abs_u_Nm``."""
     rows = []
-    for csv_path, meta_path in runs:
-        rec, case = load_run(csv_path, meta_path)
+    for rec, case in runs:
         rows.append(
             {
                 "initial_angle_deg": float(case.theta0_deg),
@@ -712,7 +720,7 @@ def _c12(inp: _Inputs) -> Claim:
     nmpc_min, hybrid_min = (inp.paper_text(q)[0] for q in ("timing_mean_nmpc", "timing_mean_hybrid"))
     if not inp.runs:
         raise FileNotFoundError("the large-angle runs of NMPC alone and of the hybrid (results/runs/initial_angle)")
-    verdict, ours, why = computation_verdict(nmpc_work(inp.runs))
+    verdict, ours, why = computation_verdict(nmpc_work(inp.loaded_runs))
     reason = (
         f"{why}. Decided on the solver's work in the Table 5 runs (same scenarios for both controllers), counted, "
         "not timed, so the verdict is the same in every run; the LQR samples (one matrix-vector product each) "
@@ -916,6 +924,20 @@ def reaction_torque_section(results: Path) -> list[str]:
     return out
 
 
+def claim_lines(c: Mapping[str, Any], qualifier: str = "") -> list[str]:
+    """One claim's block of a Markdown report; ``qualifier`` (e.g. ``" (default)"``) follows
+    "ours" and "verdict" where the report sets our build beside others."""
+    return [
+        f"### {c['claim_id']}. {c['statement']} ({c['source']})",
+        "",
+        f"- paper: {c['paper_value']}",
+        f"- ours{qualifier}: {c['our_value']}",
+        f"- **verdict{qualifier}: {c['verdict']}**",
+        f"- reason: {c['reason']}",
+        "",
+    ]
+
+
 def write_report(
     results: str | Path,
     paper: str | Path,
@@ -954,15 +976,7 @@ def write_report(
         "",
     ]
     for _, c in claims.iterrows():
-        lines += [
-            f"### {c['claim_id']}. {c['statement']} ({c['source']})",
-            "",
-            f"- paper: {c['paper_value']}",
-            f"- ours: {c['our_value']}",
-            f"- **verdict: {c['verdict']}**",
-            f"- reason: {c['reason']}",
-            "",
-        ]
+        lines += claim_lines(c)
     lines += ["## The paper's tables and ours, side by side", ""]
     for title, name, keys in SIDE_BY_SIDE:
         try:

@@ -158,7 +158,7 @@ def report_text(
 
     ``verdicts`` is :func:`forensic_claims`' table (the reproduction report's claims with the
     search's reasons); without it the claims section lists the verdict changes alone."""
-    from hybridbalance.reproduction import SIDE_BY_SIDE, _md_table, side_by_side
+    from hybridbalance.reproduction import SIDE_BY_SIDE, _md_table, claim_lines, side_by_side
 
     default = hyp[hyp["hypothesis"] == DEFAULT_LEVEL].iloc[0]
     dist_cols = [c for c in hyp.columns if c.startswith("distance_") and (hyp[c] != NOT_COMPUTED).any()]
@@ -184,15 +184,7 @@ def report_text(
     if verdicts is not None:
         out += ["", "## Every claim, with what the search and the certificate measured", ""]
         for _, c in verdicts.iterrows():
-            out += [
-                f"### {c['claim_id']}. {c['statement']} ({c['source']})",
-                "",
-                f"- paper: {c['paper_value']}",
-                f"- ours (default): {c['our_value']}",
-                f"- **verdict (default): {c['verdict']}**",
-                f"- reason: {c['reason']}",
-                "",
-            ]
+            out += claim_lines(c, qualifier=" (default)")
     rec = claims[claims["verdict"] != NOT_RECOMPUTED]
     never = sorted(set(rec["claim_id"]) - set(rec.loc[rec["verdict"] == "reproduced", "claim_id"]))
     out += [
