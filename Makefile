@@ -64,9 +64,12 @@ lint: $(INSTALLED)
 	$(BIN)/ruff check src/ workflow/ tests/ benchmarks/
 	$(BIN)/ruff format --check src/ workflow/ tests/ benchmarks/
 
-# pytest exits 5 when it collects no test; that is a failure here, said out loud.
+# pytest exits 5 when it collects no test; that is a failure here, said out loud. pytest keeps
+# its assertion-rewritten test modules as bytecode (tests/__pycache__); a PYTHONDONTWRITEBYTECODE
+# in the caller's environment (this machine sets it) makes it rewrite all of them in every run,
+# 5 of the 10 s each xdist worker spends collecting the fast suite.
 define run_pytest
-	$(BIN)/pytest $(1) || { rc=$$?; \
+	PYTHONDONTWRITEBYTECODE= $(BIN)/pytest $(1) || { rc=$$?; \
 	  if [ $$rc -eq 5 ]; then echo "make: pytest collected no tests; failing" >&2; fi; \
 	  exit $$rc; }
 endef

@@ -49,19 +49,25 @@ def test_save_writes_what_pandas_writes_and_reads_back_exactly(tmp_path, seed):
     np.testing.assert_array_equal(back.extra["rate"], rec.extra["rate"])
 
 
-def test_a_closed_loop_run_job_imports_no_table_or_plotting_library(tmp_path):
+def test_run_jobs_and_log_ingestion_import_no_library_they_do_not_use(tmp_path):
+    """One process (each start-up costs a second): closed-loop run jobs of the hybrid and of the SMC
+    load no table, optimiser, signal-processing or plotting library; ingesting logs then loads pandas
+    but no optimiser (only fitting a filter's time constant needs one)."""
     code = f"""
 import sys
 from hybridbalance.config import load_config
 from hybridbalance.forensics.runs import run_case
 cfg = load_config("config/test/config.yaml")
-run_case("angle", {{"controller": "hybrid", "angle": 35.0, "duration": 0.2}}, cfg,
-         r"{tmp_path}/a.csv", r"{tmp_path}/a.json")
-heavy = [m for m in ("pandas", "scipy.optimize", "matplotlib", "control") if m in sys.modules]
+for c in ("hybrid", "smc"):
+    run_case("angle", {{"controller": c, "angle": 35.0, "duration": 0.2}}, cfg,
+             rf"{tmp_path}/{{c}}.csv", rf"{tmp_path}/{{c}}.json")
+heavy = [m for m in ("pandas", "scipy.optimize", "scipy.signal", "matplotlib", "control") if m in sys.modules]
+import hybridbalance.prototype.ingest
+heavy += [f"ingest:{{m}}" for m in ("scipy.optimize", "scipy.signal", "matplotlib", "control") if m in sys.modules]
 print(" ".join(heavy))
 """
     from pipeline_helpers import REPO
 
     r = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True, check=True)
     assert r.stdout.strip() == "", r.stdout
-    assert (tmp_path / "a.csv").is_file()
+    assert (tmp_path / "hybrid.csv").is_file() and (tmp_path / "smc.csv").is_file()

@@ -26,7 +26,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 __all__ = [
     "accel_tilt",
@@ -165,6 +164,8 @@ def fit_time_constant(
     -------
     tau, rms : float
     """
+    from scipy.optimize import minimize_scalar  # here: 0.7 s of imports that ingesting a log never needs
+
     ref = np.asarray(reference, float)
 
     def cost(log_tau: float) -> float:
