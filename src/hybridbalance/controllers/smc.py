@@ -107,7 +107,7 @@ def place_single_input(A: np.ndarray, b: np.ndarray, poles) -> np.ndarray:
     formula ``k = e_n^T C^-1 p(A)``, ``C = [b, A b, ..., A^(n-1) b]``, ``p`` the polynomial with those
     roots. Numpy alone: scipy.signal's place_poles, which the tests compare it with, costs an SMC job
     1.3 s of imports (scipy.signal loads scipy.stats and scipy.optimize)."""
-    A, b = np.asarray(A, float), np.asarray(b, float).reshape(-1)
+    b = np.ravel(b)
     n = len(b)
     C = np.column_stack([np.linalg.matrix_power(A, i) @ b for i in range(n)])
     pA = sum(c * np.linalg.matrix_power(A, n - i) for i, c in enumerate(np.poly(poles)))
