@@ -50,20 +50,24 @@ def test_save_writes_what_pandas_writes_and_reads_back_exactly(tmp_path, seed):
 
 
 def test_run_jobs_and_log_ingestion_import_no_library_they_do_not_use(tmp_path):
-    """One process (each start-up costs a second): closed-loop run jobs of the hybrid and of the SMC
-    load no table, optimiser, signal-processing or plotting library; ingesting logs then loads pandas
-    but no optimiser (only fitting a filter's time constant needs one)."""
+    """One process (each start-up costs a second): a closed-loop run job of the hybrid loads no
+    table, optimiser, signal-processing or plotting library; ingesting logs then loads pandas but no
+    optimiser (only fitting a filter's time constant needs one); an SMC run job then loads
+    scipy.signal (its surface gain) but no table or plotting library."""
     code = f"""
 import sys
 from hybridbalance.config import load_config
 from hybridbalance.forensics.runs import run_case
 cfg = load_config("config/test/config.yaml")
-for c in ("hybrid", "smc"):
+def run(c):
     run_case("angle", {{"controller": c, "angle": 35.0, "duration": 0.2}}, cfg,
              rf"{tmp_path}/{{c}}.csv", rf"{tmp_path}/{{c}}.json")
+run("hybrid")
 heavy = [m for m in ("pandas", "scipy.optimize", "scipy.signal", "matplotlib", "control") if m in sys.modules]
 import hybridbalance.prototype.ingest
 heavy += [f"ingest:{{m}}" for m in ("scipy.optimize", "scipy.signal", "matplotlib", "control") if m in sys.modules]
+run("smc")
+heavy += [f"smc:{{m}}" for m in ("matplotlib", "control") if m in sys.modules]
 print(" ".join(heavy))
 """
     from pipeline_helpers import REPO

@@ -47,19 +47,6 @@ def test_sliding_motion_has_the_designed_poles(poles, options):
     assert np.allclose(c @ A_eq, 0.0, atol=1e-9)
 
 
-@pytest.mark.parametrize("options", OPTIONS, ids=["paper", "reaction"])
-@pytest.mark.parametrize("poles", POLE_SETS)
-def test_ackermann_gain_equals_scipy_place_poles(poles, options):
-    """A second implementation: the regular-form gain of scipy.signal.place_poles (the YT method)."""
-    from scipy.signal import place_poles
-
-    from hybridbalance.controllers.smc import place_single_input
-
-    _, A11, A12 = regular_form(*linearise(P, options))
-    expected = place_poles(A11, A12, poles).gain_matrix.reshape(3)
-    assert np.allclose(place_single_input(A11, A12, poles), expected, rtol=1e-9, atol=1e-12)
-
-
 @pytest.mark.parametrize(
     "poles", [(-1.0, -1.0, -2.0), (1.0, -2.0, -3.0), (0.0, -1.0, -2.0), (-1.0, 0.5, -2.0), (-1.0, -2.0)]
 )

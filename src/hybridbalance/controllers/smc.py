@@ -98,20 +98,14 @@ def sliding_surface(A: np.ndarray, B: np.ndarray, poles) -> np.ndarray:
     poles = np.asarray(poles, float)
     if poles.shape != (3,) or np.any(poles >= 0) or len(set(poles.tolist())) != 3:
         raise ValueError(f"surface_poles must be three distinct negative numbers, got {poles}")
+    # here, not at the top: scipy.signal (which loads scipy.stats and scipy.optimize) costs 1.3 s
+    # of imports that only building an SMC needs. Not replaced by Ackermann's formula, equal to
+    # 4e-16: the SMC's closed loops amplify that much (benchmarks/smc_rounding_sensitivity.py)
+    from scipy.signal import place_poles
+
     T, A11, A12 = regular_form(A, B)
-    return np.concatenate([place_single_input(A11, A12, poles), [1.0]]) @ T
-
-
-def place_single_input(A: np.ndarray, b: np.ndarray, poles) -> np.ndarray:
-    """The gain ``k`` (n,) whose ``A - b k`` has the given poles (one input: unique), by Ackermann's
-    formula ``k = e_n^T C^-1 p(A)``, ``C = [b, A b, ..., A^(n-1) b]``, ``p`` the polynomial with those
-    roots. Numpy alone: scipy.signal's place_poles, which the tests compare it with, costs an SMC job
-    1.3 s of imports (scipy.signal loads scipy.stats and scipy.optimize)."""
-    b = np.ravel(b)
-    n = len(b)
-    C = np.column_stack([np.linalg.matrix_power(A, i) @ b for i in range(n)])
-    pA = sum(c * np.linalg.matrix_power(A, n - i) for i, c in enumerate(np.poly(poles)))
-    return np.linalg.solve(C.T, np.eye(n)[-1]) @ pA
+    K1 = place_poles(A11, A12, poles).gain_matrix.reshape(3)
+    return np.concatenate([K1, [1.0]]) @ T
 
 
 @dataclass
