@@ -9,7 +9,6 @@ configfile: "config/config.yaml"
 
 
 include: "workflow/rules/common.smk"
-include: "workflow/rules/code.smk"
 include: "workflow/rules/model.smk"
 include: "workflow/rules/linearisation.smk"
 include: "workflow/rules/threshold.smk"

@@ -314,8 +314,6 @@ def test_every_rule_declares_the_closure_of_the_script_it_runs():
     blocks = list(_rule_blocks())
     assert len(blocks) > 30
     for smk, rule, body in blocks:
-        if rule == "code_stamp":  # the stamps themselves: their inputs are the closures (code.smk)
-            continue
         script = re.search(r'script:\s*"\.\./scripts/(\w+)\.py"', body)
         assert script, f"{smk}: rule {rule} runs no script"
         code = re.search(r'code=(?:lambda w: )?code\(\s*"(\w+)"', body)

@@ -24,7 +24,6 @@ check asserts that and then leaves it out of the comparison.
 
 from __future__ import annotations
 
-import hashlib
 import os
 import re
 from pathlib import Path
@@ -73,8 +72,7 @@ def _check(work: Path, expected: dict, configfile: str = TEST_CONFIG) -> None:
         assert counts == {}, counts
         return
     assert counts.pop("all", None) == 1, "the target rule 'all' must be scheduled when anything reruns"
-    counts.pop("code_stamp", None)  # the stamps of the edited module's closures (test_code_stamps.py)
-    labels = _labels([j for j in jobs if j[0] not in ("all", "code_stamp")])
+    labels = _labels([j for j in jobs if j[0] != "all"])
     assert set(labels) == set(expected), (
         f"rules scheduled but not expected: {sorted(set(labels) - set(expected))}; "
         f"expected but not scheduled: {sorted(set(expected) - set(labels))}"
@@ -334,26 +332,6 @@ def test_touch_without_edit_reruns_nothing(work):
         os.utime(path, ns=(st.st_atime_ns, st.st_mtime_ns))
 
 
-def test_code_stamps_hash_their_closure_and_an_edit_reruns_those_that_list_it(work):
-    # A job's code input is the stamp of its import closure (workflow/rules/code.smk): one line
-    # "<sha256>  <path>" per package file. An edit reruns exactly the stamps that list the file.
-    stamps = sorted((work / "results/code").glob("*.txt"))
-    assert len(stamps) > 20
-    for stamp in stamps:
-        lines = stamp.read_text().splitlines()
-        assert lines and lines == sorted(lines, key=lambda line: line.split("  ", 1)[1]), stamp.name
-        for line in lines:
-            digest, path = line.split("  ", 1)
-            assert hashlib.sha256((work / path).read_bytes()).hexdigest() == digest, (stamp.name, path)
-    rel = "src/hybridbalance/controllers/smc.py"
-    listing = {p.stem for p in stamps if f"  {rel}\n" in p.read_text()}
-    assert "initial_angle_run__controllers-smc__plants-ode" in listing
-    assert "initial_angle_run__controllers-lqr__plants-ode" not in listing
-    with _edited_module(work, "controllers/smc.py"):
-        _, jobs = dry_run(work)
-    assert {wc["key"] for rule, wc in jobs if rule == "code_stamp"} == listing
-
-
 def test_edit_of_smc_module_reruns_the_smc_runs(work):
     # controllers/smc.py is a code input of the SMC closed loops only (Tables 6-7 after them) and
     # of the Monte-Carlo chunks; not of the LQR/hybrid recoverable jobs nor the tables' own jobs.
@@ -465,8 +443,7 @@ def test_every_job_imported_only_its_declared_code_inputs(work):
     # the forensics rules are not part of the default target, which the cold run built; their
     # declared code inputs are still checked statically (tests/test_code_inputs.py)
     included = re.findall(r'^include: "(.+)"$', (work / "Snakefile").read_text(), re.M)
-    # nor do the code stamps (code.smk), which the Snakemake process writes itself (no script job)
-    included = [smk for smk in included if not smk.endswith(("/forensics.smk", "/code.smk"))]
+    included = [smk for smk in included if not smk.endswith("/forensics.smk")]
     rules = {rule for smk in included for rule in re.findall(r"^rule (\w+):", (work / smk).read_text(), re.M)}
     assert {r["rule"] for r in records} == rules, "a rule's jobs left no import record"
     for r in records:

@@ -4,8 +4,7 @@ Python imports ``sitecustomize`` at start-up from ``sys.path``; the shared cold 
 tests (pipeline_helpers.shared_cold_run) puts this directory on ``PYTHONPATH`` and names a directory
 in ``HYBRIDBALANCE_IMPORT_RECORD``. At the exit of a script job (a process whose ``__main__`` holds
 Snakemake's ``snakemake`` object) this writes one JSON file there: the rule, its wildcards, its
-declared ``code`` inputs (the files its code stamp lists) and the source files of the
-``hybridbalance`` modules the job imported.
+declared ``code`` inputs and the source files of the ``hybridbalance`` modules the job imported.
 Other processes (Snakemake itself) write nothing.
 """
 
@@ -15,17 +14,6 @@ import os
 import sys
 
 _DIR = os.environ.get("HYBRIDBALANCE_IMPORT_RECORD")
-
-
-def _declared(stamps):
-    """The package files a job's code stamps (results/code/*.txt, "<sha256>  <path>" lines) cover."""
-    if isinstance(stamps, str):
-        stamps = [stamps]
-    files = []
-    for stamp in stamps:
-        with open(stamp) as fh:
-            files += [line.split("  ", 1)[1].rstrip("\n") for line in fh if line.strip()]
-    return files
 
 
 def _record():
@@ -40,7 +28,7 @@ def _record():
     record = {
         "rule": smk.rule,
         "wildcards": dict(smk.wildcards.items()),
-        "code": _declared(getattr(smk.input, "code", [])),
+        "code": list(getattr(smk.input, "code", [])),
         "imported": imported,
     }
     with open(os.path.join(_DIR, f"{smk.rule}-{os.getpid()}.json"), "w") as fh:

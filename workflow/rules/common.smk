@@ -84,53 +84,21 @@ def fmt_num(a):
 
 
 def code(script, controllers=None, plants=None, modules=()):
-    """Code input of a rule: the code stamp (rule code_stamp) of the package files that
-    workflow/scripts/<script>.py imports, transitively (code_inputs.py), and of those of the
-    package ``modules`` this file imports for the rule (its inputs or outputs are computed here).
+    """Code inputs of a rule: the package files that workflow/scripts/<script>.py imports,
+    transitively (code_inputs.py), and those of the package ``modules`` this file imports for the
+    rule (its inputs or outputs are computed here).
 
     ``controllers`` / ``plants``: the names the job builds through the registries
-    (make_controller / make_plant); None = any of them, [] = none.
-
-    One stamp per distinct closure, not the files themselves: a job with ~40 code inputs costs
-    the Snakemake process a file-size query of each at every scheduling pass (half its time in
-    the forensic search, ~470 jobs); the stamp's jobs (one per closure) take those inputs once.
-    The stamp's name says the closure (code_closure reads it back): e.g.
-    ``initial_angle_run__controllers-smc__plants-ode``."""
-    parts = [script]
-    for kind, names in (("controllers", controllers), ("plants", plants)):
-        if names is not None:
-            parts.append("-".join([kind, *(sorted(names) or ["none"])]))
-    if modules:
-        parts.append("-".join(["modules", *modules]))
-    return f"results/code/{'__'.join(parts)}.txt"
-
-
-def code_closure(key):
-    """The package source files of the code stamp named ``key`` (see ``code``)."""
-    script, *parts = key.split("__")
-    choices, modules = {}, []
-    for part in parts:
-        kind, *names = part.split("-")
-        if kind == "modules":
-            modules = names
-        else:
-            choices[kind] = [] if names == ["none"] else names
+    (make_controller / make_plant); None = any of them, [] = none."""
+    choices = {
+        k: v
+        for k, v in (("controllers", controllers), ("plants", plants))
+        if v is not None
+    }
     files = script_closure(script, choices)
     for module in modules:
         files += module_closure(module, choices)
     return sorted(set(files))
-
-
-def write_code_stamp(files, out, log):
-    """Rule code_stamp's output: ``<sha256>  <path>`` per file (the format of sha256sum)."""
-    import hashlib
-
-    with open(out, "w") as fh:
-        for p in sorted(files):
-            with open(p, "rb") as src:
-                fh.write(f"{hashlib.sha256(src.read()).hexdigest()}  {p}\n")
-    with open(log, "w") as fh:
-        fh.write(f"{len(files)} files\n")
 
 
 def canonical(value):
