@@ -30,12 +30,16 @@ import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
 
 from hybridbalance.reference import finite_float
+
+if TYPE_CHECKING:  # a type only: the report's own runs are read by load_runs, which imports them
+    from hybridbalance.experiment import Case
+    from hybridbalance.simulate import RunRecord
 
 __all__ = ["CLAIM_COLUMNS", "Claim", "computation_verdict", "evaluate_claims", "load_runs", "nmpc_work", "write_report"]
 
@@ -75,7 +79,7 @@ class _Inputs:
         self.results, self.paper, self.cfg, self.runs = Path(results), Path(paper), cfg, list(runs)
 
     @functools.cached_property
-    def loaded_runs(self) -> list[tuple[Any, Any]]:
+    def loaded_runs(self) -> list[tuple[RunRecord, Case]]:
         return load_runs(self.runs)
 
     def table(self, name: str) -> pd.DataFrame:
@@ -626,14 +630,14 @@ def _c11(inp: _Inputs) -> Claim:
     )
 
 
-def load_runs(runs: Sequence[tuple[str | Path, str | Path]]) -> list[tuple[Any, Any]]:
+def load_runs(runs: Sequence[tuple[str | Path, str | Path]]) -> list[tuple[RunRecord, Case]]:
     """Saved runs as ``(RunRecord, Case)`` pairs, each read once for every claim that uses it."""
     from hybridbalance.studies.cases import load_run
 
     return [load_run(csv_path, meta_path) for csv_path, meta_path in runs]
 
 
-def nmpc_work(runs: Sequence[tuple[Any, Any]]) -> pd.DataFrame:
+def nmpc_work(runs: Sequence[tuple[RunRecord, Case]]) -> pd.DataFrame:
     """The NMPC's work in saved runs (:func:`load_runs`) of NMPC alone and of the hybrid (counts, not
     times: they are the same in every run): one row per run with ``initial_angle_deg, controller,
     outcome, nmpc_solves`` (samples whose input the NMPC produced, as in Table B1) and
@@ -657,7 +661,7 @@ def nmpc_work(runs: Sequence[tuple[Any, Any]]) -> pd.DataFrame:
     )
 
 
-def peak_inputs(runs: Sequence[tuple[Any, Any]]) -> pd.DataFrame:
+def peak_inputs(runs: Sequence[tuple[RunRecord, Case]]) -> pd.DataFrame:
     """The largest applied |u| of each saved run (:func:`load_runs`): ``initial_angle_deg, controller,
     max_abs_u_Nm``."""
     rows = []
