@@ -11,6 +11,16 @@ from hybridbalance.config import reject_non_finite
 
 sys.path.insert(0, str(workflow.current_basedir))
 from code_inputs import module_closure, script_closure
+import scheduler_patch
+
+# Snakemake's scheduler wakes once more per second for every job finished so far (scheduler_patch.py,
+# measured there); with the patch, one timer at a time. It changes when the loop runs, not what runs.
+if not scheduler_patch.apply():
+    print(
+        "workflow/rules/scheduler_patch.py: this Snakemake's JobScheduler has no "
+        "_schedule_reevalutation; scheduling runs unpatched",
+        file=sys.stderr,
+    )
 
 # JSON Schema lets NaN through every bound (comparisons with NaN are false): reject non-finite
 # numbers anywhere in the config first, naming the key.
