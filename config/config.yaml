@@ -164,6 +164,7 @@ studies:
   forensics:         # ForensicsSettings: the hypothesis search (target `forensics`)
     families: config/forensics/families.yaml
     groups: [large_angle, smc, step]  # Tables 5-7 and the step numbers; all groups: profiles/forensics_full.yaml
+    stage_two_groups: [sensitivity]   # Table 4 and Eq. 45 for the default and stage two only (50 runs each)
     factorial_families: 2   # stage two: 2^2 - 1 - 2 = 1 combined hypothesis; forensics_full: 4
     paper_fit: config/profiles/paper_fit.yaml
   montecarlo:        # MonteCarloSettings: occupant mass, friction, sensor noise, pulse

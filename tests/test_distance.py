@@ -147,3 +147,20 @@ def test_absent_tables_are_not_computed_and_the_total_is_the_mean_of_the_rest(tm
     row = as_row(tables, total)
     assert row["distance_table2"] == "not computed" and row["distance_total"] == total
     assert list(row) == [f"distance_{t.name}" for t in TABLES] + ["distance_total"]
+
+
+def test_the_total_is_the_mean_over_the_named_tables_only(tmp_path):
+    """Stage two's Table 4 stays out of a total over the groups every hypothesis rebuilds."""
+    (tmp_path / "tables").mkdir()
+    paper7 = pd.read_csv(PAPER / "table7_recoverability.csv", dtype=str)
+    flipped = paper7.copy()
+    flipped.loc[0, "outcome"] = "failed" if paper7.loc[0, "outcome"] == "stable" else "stable"
+    flipped.to_csv(tmp_path / "tables" / "table7_recoverability.csv", index=False)
+    shutil.copy(PAPER / "table4_sensitivity.csv", tmp_path / "tables" / "table4_sensitivity.csv")
+    by_all = distances(tmp_path, PAPER)[1]
+    tables, total = distances(tmp_path, PAPER, total_of=["table7", "table5"])  # table5 absent: skipped
+    assert total == pytest.approx(PENALTY / len(paper7)) and by_all == pytest.approx(total / 2)
+    assert {d.table: d.distance for d in tables}["table4"] == 0.0  # still reported, just not in the total
+    assert distances(tmp_path, PAPER, total_of=["table4"])[1] == 0.0
+    with pytest.raises(ValueError, match=r"unknown table\(s\) \['table9'\]"):
+        distances(tmp_path, PAPER, total_of=["table9"])

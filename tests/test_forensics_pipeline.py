@@ -44,8 +44,19 @@ def test_every_hypothesis_has_a_row_and_every_claim_a_verdict(forensics):
     assert design, "the test config's families no longer exercise stage two"
     for col in ("distance_table5", "distance_table6", "distance_table7", "distance_step", "distance_total"):
         assert pd.to_numeric(hyp[col], errors="coerce").notna().all(), col
-    assert set(hyp["distance_table4"]) == {"not computed"}
-    assert set(hyp["tables_not_recomputed"]) == {"table4"}
+    # Table 4 (stage_two_groups): rebuilt for the default and stage two only, out of the total
+    rebuilt = (hyp["hypothesis"] == "default") | (hyp["stage"] == "factorial")
+    assert pd.to_numeric(hyp.loc[rebuilt, "distance_table4"], errors="coerce").notna().all()
+    assert set(hyp.loc[~rebuilt, "distance_table4"]) == {"not computed"}
+    assert set(hyp.loc[rebuilt, "tables_not_recomputed"]) == {""}
+    assert set(hyp.loc[~rebuilt, "tables_not_recomputed"]) == {"table4"}
+    every = [c for c in hyp.columns if c.startswith("distance_table") and c != "distance_table4"] + ["distance_step"]
+    assert (hyp["distance_total"] - hyp[every].apply(pd.to_numeric).mean(axis=1)).abs().max() < 1e-12
+    # the search's default rebuilds Table 4 and Eq. 45 from runs of its own: the pipeline's, cell for cell
+    for t in ("table4_sensitivity", "eq45_mass_threshold_fit"):
+        ours = pd.read_csv(forensics / f"results/forensics/h/default/tables/{t}.csv", dtype=str, keep_default_na=False)
+        pipeline = pd.read_csv(forensics / f"results/tables/{t}.csv", dtype=str, keep_default_na=False)
+        pd.testing.assert_frame_equal(ours, pipeline, obj=t)
     claims = pd.read_csv(forensics / "results/forensics/claim_sensitivity.csv", keep_default_na=False)
     assert set(claims.columns) >= {"claim_id", "family", "level", "verdict"}
     assert all(sorted(ids) == list(range(1, 15)) for _, ids in claims.groupby("hypothesis")["claim_id"])
@@ -81,7 +92,10 @@ def test_every_claim_reason_cites_the_search_and_the_report_says_what_it_found(f
 def test_a_metrics_only_hypothesis_reuses_the_default_runs_and_changes_its_tables(forensics):
     h = forensics / "results/forensics/h"
     runs = {d.name: json.loads((d / "summary.json").read_text())["runs"] for d in h.iterdir()}
-    assert runs["settling_definition--first-entry"] == runs["default"]
+    # the same runs as the default, less the default's stage-two Table 4 runs (threshold runs at the varied m_p, L)
+    extra = set(runs["default"]) - set(runs["settling_definition--first-entry"])
+    assert set(runs["settling_definition--first-entry"]) < set(runs["default"])
+    assert extra and all(r.startswith("results/forensics/runs/threshold/") for r in extra)
     assert runs["midpoint--as-printed"] != runs["default"]
     assert set(runs["u_max--40"]).isdisjoint(runs["default"])  # u_max is read by every run
     assert len(set().union(*runs.values())) < sum(map(len, runs.values()))  # shared runs run once

@@ -4,6 +4,7 @@ best fit and the profile it writes (which the config loader must accept)."""
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 
 import pandas as pd
@@ -155,6 +156,42 @@ def test_a_claim_whose_table_the_search_did_not_rebuild_is_not_recomputed(tmp_pa
     json.dumps(out)  # a summary is JSON
 
 
+def test_total_tables_names_the_distance_tables_of_each_group():
+    from hybridbalance.forensics.search import total_tables
+
+    assert total_tables(["large_angle", "smc", "step"]) == ["table5", "table6", "table7", "step"]
+    assert total_tables(["sensitivity"]) == ["table4"]
+    assert total_tables(["threshold", "pulse", "friction"]) == ["table2", "table3", "table8"]  # pulse: no paper table
+    with pytest.raises(ValueError, match=r"unknown table group\(s\) \['table4'\]"):
+        total_tables(["table4"])
+
+
+def test_stage_two_table4_gets_claims_4_and_5_decided_and_stays_out_of_the_total(tmp_path):
+    """A hypothesis with the paper's Tables 4 and 5 and Eq. 45 fit as its tables: Table 4 has its
+    distance, claims 4-5 are decided, and a total over the large-angle group is Table 5's alone."""
+    paper = REPO / "config" / "paper"
+    (tmp_path / "tables").mkdir()
+    shutil.copy(paper / "table5_large_angle.csv", tmp_path / "tables" / "table5_large_angle.csv")
+    from hybridbalance.studies.sensitivity import mass_threshold_fit
+
+    t4 = pd.read_csv(paper / "table4_sensitivity.csv").assign(outcome="completed")
+    t4.loc[t4["parameter"] == "L", "optimal_threshold_rad"] = 0.12  # Table 4 off the paper's
+    t4.to_csv(tmp_path / "tables" / "table4_sensitivity.csv", index=False)
+    mass_threshold_fit(t4).to_csv(tmp_path / "tables" / "eq45_mass_threshold_fit.csv", index=False)
+    cfg = {
+        "studies": {"sensitivity": {"candidates": [0.08, 0.09, 0.10, 0.11, 0.12], "controller_knows_parameters": True}}
+    }
+    h = H("default", "default", {})
+    every = evaluate_hypothesis(h, tmp_path, paper, cfg)
+    large = evaluate_hypothesis(h, tmp_path, paper, cfg, total_groups=["large_angle"])
+    assert every["distance_table4"] == large["distance_table4"] > 0
+    assert large["distance_total"] == every["distance_table5"] == 0.0
+    assert every["distance_total"] == pytest.approx(every["distance_table4"] / 2)
+    verdicts = {c["claim_id"]: c["verdict"] for c in large["claims"]}
+    assert verdicts[4] != NOT_RECOMPUTED and verdicts[5] != NOT_RECOMPUTED, verdicts
+    assert verdicts[1] == NOT_RECOMPUTED  # Table 2: not rebuilt
+
+
 def test_an_unknown_run_kind_is_named(tmp_path):
     from hybridbalance.forensics.runs import run_case
 
@@ -185,6 +222,7 @@ def test_the_report_names_the_best_fit_the_flips_and_the_claims_never_reproduced
         summary("default", "default", "default", 1.0, 1.0, ["partly", "reproduced", "not reproduced"]),
         summary("a--1", "a", "1", 0.8, 0.9, ["reproduced", "reproduced", "not reproduced"]),
     ]
+    s[0]["distance_table4"] = 0.7  # a stage-two group: rebuilt for the default only
     hyp, claims = collect(s)
     paper = REPO / "config" / "paper"
     for h in ("default", "a--1"):  # Table 6 as the paper prints it, ours with one value changed
@@ -193,7 +231,13 @@ def test_the_report_names_the_best_fit_the_flips_and_the_claims_never_reproduced
         if h == "a--1":
             t6.loc[0, "settling_time_s"] = "9.9"
         t6.to_csv(tmp_path / h / "tables" / "table6_smc.csv", index=False)
+    shutil.copy(paper / "table4_sensitivity.csv", tmp_path / "default" / "tables")  # not the best fit's
     text = report_text(hyp, claims, best_fit(hyp), tmp_path, paper)
+    assert (
+        "rebuilds for every hypothesis (table2, table3, table5, table6, table7, table8, step), and the total is their "
+        "mean; table4 only for `default` (studies.forensics.stage_two_groups), outside the total; not rebuilt: none."
+    ) in text
+    assert "### Table 4" not in text  # the best fit has no Table 4 to set beside the default's
     assert "Best fit: `a--1`" in text and "in total 0.8000 against the default's 1.0000" in text
     assert "- Claim 1: partly under the default; a = 1: reproduced." in text
     assert "- Claim 2: reproduced under the default and under every searched hypothesis." in text
@@ -258,8 +302,8 @@ def test_forensic_reasons_cite_the_search_and_the_certificate_and_nothing_else()
     assert out["changed_by"][0] == "a--1: reproduced; b--x: not reproduced"
     # recomputed under 2 of the 3 hypotheses: reproduced under both, no "reproduced under" for a reproduced claim
     assert out["reason"][1] == (
-        "measured 2. Search (2 hypotheses over 2 families, results/forensics/claim_sensitivity.csv): reproduced "
-        "under every one."
+        "measured 2. Search (2 hypotheses over 2 families; its tables not rebuilt under the other 2, hypotheses.csv: "
+        "tables_not_recomputed, results/forensics/claim_sensitivity.csv): reproduced under every one."
     )
     assert out["changed_by"][1] == ""
     assert out["reason"][2].startswith("measured 3. Search: not tested;")

@@ -159,3 +159,14 @@ def test_metric_settings_need_five_nonnegative_weights_and_a_factor_of_at_least_
     with pytest.raises(ValueError, match="^metrics: unsettled_factor >= 1, weights >= 0$"):
         MetricSettings(unsettled_factor=0.99)
     assert MetricSettings(unsettled_factor=1.0, weights=(0.0,) * 5).unsettled_factor == 1.0
+
+
+def test_forensic_stage_two_groups_are_known_distinct_and_not_every_hypothesis_groups():
+    from hybridbalance.settings import ForensicsSettings
+
+    assert ForensicsSettings().stage_two_groups == ("sensitivity",)
+    assert ForensicsSettings(groups=("threshold", "sensitivity"), stage_two_groups=()).groups[1] == "sensitivity"
+    msg = "^studies.forensics.stage_two_groups: need distinct groups among .*, none of groups$"
+    for bad in (("large_angle",), ("table4",), ("sensitivity", "sensitivity")):
+        with pytest.raises(ValueError, match=msg):
+            ForensicsSettings(stage_two_groups=bad)

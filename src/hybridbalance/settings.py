@@ -806,24 +806,37 @@ class ForensicsSettings:
     assumptions, each level a set of config overrides."""
     groups: tuple[str, ...] = ("large_angle", "smc", "step")
     """The groups of runs every hypothesis recomputes, among ``threshold`` (Tables 2-3),
-    ``large_angle`` (Table 5), ``smc`` (Tables 6-7), ``pulse``, ``step`` and ``friction``
-    (Table 8). The default: the settling-time and disturbance tables where the reproduction
-    fails most, about 19 runs per hypothesis (the budget: README, "Forensic reproduction");
-    every group is ``config/profiles/forensics_full.yaml``. Table 4 (about 50 runs per
-    hypothesis) is not among the choices. A table not rebuilt has distance 'not computed'; the
-    total is the mean over the tables rebuilt, the same set for every hypothesis."""
+    ``sensitivity`` (Table 4 and Eq. 45), ``large_angle`` (Table 5), ``smc`` (Tables 6-7),
+    ``pulse``, ``step`` and ``friction`` (Table 8). The default: the settling-time and
+    disturbance tables where the reproduction fails most, about 19 runs per hypothesis (the
+    budget: README, "Forensic reproduction"); every group is
+    ``config/profiles/forensics_full.yaml``. A table not rebuilt has distance 'not computed';
+    ``distance_total`` is the mean over the tables of these groups, the same set for every
+    hypothesis."""
+    stage_two_groups: tuple[str, ...] = ("sensitivity",)
+    """Groups of runs rebuilt, besides ``groups``, for the default and for every stage-two
+    hypothesis only. The default: ``sensitivity`` (Table 4 and Eq. 45, 50 runs per hypothesis,
+    too many for every one-factor level; the issue's "compute it in the second stage for the
+    families that matter"). Their distances have columns of their own and stay out of
+    ``distance_total``, so that totals compare across the stages. Disjoint from ``groups``."""
     factorial_families: int = 2
     """Families of stage two (-): the full factorial over the default and the best level of the
     families whose best level lowers the total distance most; ``k`` gives ``2**k - 1 - k``
-    combined hypotheses (2: one, the pair; each costs about 19 runs)."""
+    combined hypotheses (2: one, the pair; each costs about 19 runs and the
+    ``stage_two_groups``' 50)."""
     paper_fit: str = "config/profiles/paper_fit.yaml"
     """Where the best-fitting assumption set is written, as a config override file."""
 
     def __post_init__(self) -> None:
-        known = ("threshold", "large_angle", "smc", "pulse", "step", "friction")
+        known = ("threshold", "sensitivity", "large_angle", "smc", "pulse", "step", "friction")
         _check(
             bool(self.groups) and all(g in known for g in self.groups) and len(set(self.groups)) == len(self.groups),
             f"studies.forensics.groups: need distinct groups among {list(known)}",
+        )
+        two = self.stage_two_groups
+        _check(
+            all(g in known for g in two) and len(set(two)) == len(two) and not set(two) & set(self.groups),
+            f"studies.forensics.stage_two_groups: need distinct groups among {list(known)}, none of groups",
         )
         _check(0 <= self.factorial_families <= 6, "studies.forensics.factorial_families: need 0 to 6")
         _check(bool(self.families.strip()) and bool(self.paper_fit.strip()), "studies.forensics: empty path")

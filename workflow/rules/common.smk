@@ -480,14 +480,36 @@ def _forensic_run(kind, case, cfg):
     return f"results/forensics/runs/{kind}/{digest}"
 
 
-def _hypothesis_groups(cfg):
-    """{group: run prefixes} of one merged config (the smc group: [SMC runs, Table 7 runs])."""
+def _hypothesis_groups(cfg, names):
+    """{group: run prefixes} of one merged config for the groups ``names`` (the smc group:
+    [SMC runs, Table 7 runs]; the sensitivity group: [{parameter, factor, runs}], as Table 4's
+    rule has them)."""
     from types import SimpleNamespace
 
     s = cfg["studies"]
     groups = {}
-    for g in FORENSICS["groups"]:
-        if g == "threshold":
+    for g in names:
+        if g == "sensitivity":
+            sens = s["sensitivity"]
+            groups[g] = []
+            for parameter in ("m_p", "L"):
+                for f in sens["factors"]:
+                    mass, length = (
+                        (float(f), 1.0) if parameter == "m_p" else (1.0, float(f))
+                    )
+                    w = SimpleNamespace(mass=mass, length=length)
+                    runs = [
+                        _forensic_run(
+                            "threshold",
+                            {"theta_sw": float(c), "mass": mass, "length": length},
+                            threshold_run_config(w, cfg=cfg),
+                        )
+                        for c in sens["candidates"]
+                    ]
+                    groups[g].append(
+                        {"parameter": parameter, "factor": float(f), "runs": runs}
+                    )
+        elif g == "threshold":
             w = SimpleNamespace(mass=1, length=1)
             groups[g] = [
                 _forensic_run(
@@ -548,17 +570,23 @@ def forensic_families():
 
 
 def _plan(hyps, stage):
+    """Each hypothesis' config and runs: the groups every hypothesis rebuilds, and the
+    stage-two groups for the default and stage two's hypotheses (ForensicsSettings)."""
     from hybridbalance.config import merge_mappings
+    from hybridbalance.forensics.families import DEFAULT_LEVEL
     from hybridbalance.forensics.search import hypothesis_id
 
     out = {}
     for h in hyps:
         cfg = merge_mappings(config, h.overrides)
+        names = list(FORENSICS["groups"])
+        if stage != "one factor" or h.family == DEFAULT_LEVEL:
+            names += FORENSICS["stage_two_groups"]
         out[hypothesis_id(h)] = {
             "hypothesis": h,
             "stage": stage,
             "cfg": cfg,
-            "groups": _hypothesis_groups(cfg),
+            "groups": _hypothesis_groups(cfg, names),
         }
     return out
 
@@ -614,7 +642,9 @@ def forensic_run_spec(digest):
 def _prefixes(groups):
     for g, runs in groups.items():
         for r in runs:
-            if isinstance(r, list):
+            if isinstance(r, dict):  # a sensitivity group's {parameter, factor, runs}
+                yield from r["runs"]
+            elif isinstance(r, list):
                 yield from r
             else:
                 yield r
@@ -638,6 +668,7 @@ def forensic_hypothesis_params(wildcards):
         "overrides": canonical(dict(h.overrides)),
         "stage": p["stage"],
         "groups": p["groups"],
+        "total_groups": list(FORENSICS["groups"]),
         "runs": sorted(set(_prefixes(p["groups"]))),
         "cfg": subconfig(
             "parameters",

@@ -411,7 +411,8 @@ properties:
         additionalProperties: false
         properties:
           families: {type: string, minLength: 1, description: "Hypothesis families file, relative to the working directory (-).", default: config/forensics/families.yaml}
-          groups: {type: array, minItems: 1, uniqueItems: true, items: {type: string, enum: [threshold, large_angle, smc, pulse, step, friction]}, description: "Groups of runs every hypothesis recomputes (-).", default: [large_angle, smc, step]}
+          groups: {type: array, minItems: 1, uniqueItems: true, items: {type: string, enum: [threshold, sensitivity, large_angle, smc, pulse, step, friction]}, description: "Groups of runs every hypothesis recomputes (-).", default: [large_angle, smc, step]}
+          stage_two_groups: {type: array, uniqueItems: true, items: {type: string, enum: [threshold, sensitivity, large_angle, smc, pulse, step, friction]}, description: "Groups of runs rebuilt besides groups for the default and the stage-two hypotheses only; out of distance_total (-).", default: [sensitivity]}
           factorial_families: {type: integer, minimum: 0, maximum: 6, description: "Families combined in the stage-two factorial (-).", default: 2}
           paper_fit: {type: string, minLength: 1, description: "Output path of the best-fit override file (-).", default: config/profiles/paper_fit.yaml}
       friction:

@@ -231,10 +231,14 @@ def table_distance(spec: TableSpec, ours: pd.DataFrame, paper: pd.DataFrame, whe
 
 
 def distances(
-    results_dir: str | Path, paper_dir: str | Path, tables: Sequence[TableSpec] = TABLES
+    results_dir: str | Path,
+    paper_dir: str | Path,
+    tables: Sequence[TableSpec] = TABLES,
+    total_of: Sequence[str] | None = None,
 ) -> tuple[list[TableDistance], float | None]:
     """Every table's distance (a table whose result file is absent is skipped and says so with
-    ``cells == 0``) and the total, the mean of the table distances."""
+    ``cells == 0``) and the total, the mean of the distances of the tables named in ``total_of``
+    that are present (None: of every table present)."""
     results_dir, paper_dir = Path(results_dir), Path(paper_dir)
     out = []
     for spec in tables:
@@ -249,7 +253,10 @@ def distances(
             else spec.paper(paper_dir)
         )
         out.append(table_distance(spec, ours, paper, where=str(ours_path)))
-    present = [d.distance for d in out if d.distance is not None]
+    unknown = set(total_of or ()) - {spec.name for spec in tables}
+    if unknown:
+        raise ValueError(f"distance total over unknown table(s) {sorted(unknown)}")
+    present = [d.distance for d in out if d.distance is not None and (total_of is None or d.table in total_of)]
     return out, (sum(present) / len(present) if present else None)
 
 

@@ -64,7 +64,16 @@ def _search_sentence(claims: pd.DataFrame, cid: int) -> str:
         )
     others = rec[rec["hypothesis"] != DEFAULT_LEVEL]
     n, k = len(others), len({f for fam in others["family"] for f in str(fam).split("+")})
-    text = f"Search ({n} hypotheses over {k} families, results/forensics/claim_sensitivity.csv): "
+    skipped = len(mine) - len(rec)
+    text = (
+        f"Search ({n} {'hypothesis' if n == 1 else 'hypotheses'} over {k} {'family' if k == 1 else 'families'}"
+        + (
+            f"; its tables not rebuilt under the other {skipped}, hypotheses.csv: tables_not_recomputed"
+            if skipped
+            else ""
+        )
+        + ", results/forensics/claim_sensitivity.csv): "
+    )
     changed = others[others["verdict"] != dv.iloc[0]]
     if changed.empty:
         text += f"{dv.iloc[0]} under every one."
@@ -161,8 +170,12 @@ def report_text(
     from hybridbalance.reproduction import SIDE_BY_SIDE, _md_table, claim_lines, side_by_side
 
     default = hyp[hyp["hypothesis"] == DEFAULT_LEVEL].iloc[0]
-    dist_cols = [c for c in hyp.columns if c.startswith("distance_") and (hyp[c] != NOT_COMPUTED).any()]
-    tables = [c.removeprefix("distance_") for c in dist_cols if c != "distance_total"]
+    all_tables = [c for c in hyp.columns if c.startswith("distance_") and c != "distance_total"]
+    dist_cols = [c for c in all_tables if (hyp[c] != NOT_COMPUTED).any()] + ["distance_total"]
+    every = [c.removeprefix("distance_") for c in dist_cols[:-1] if (hyp[c] != NOT_COMPUTED).all()]
+    some = [c.removeprefix("distance_") for c in dist_cols[:-1] if c.removeprefix("distance_") not in every]
+    unbuilt = [c.removeprefix("distance_") for c in all_tables if c not in dist_cols]
+    some_of = hyp.loc[(hyp[[f"distance_{t}" for t in some]] != NOT_COMPUTED).any(axis=1), "hypothesis"]
     one = hyp[hyp["stage"] == "one factor"]
     out = [
         "# Forensic reproduction: what the search found",
@@ -170,8 +183,14 @@ def report_text(
         f"{len(one) - 1} one-factor hypotheses over {one['family'].nunique() - 1} families, "
         f"{(hyp['stage'] == 'factorial').sum()} combined in stage two (`results/forensics/hypotheses.csv`). "
         "Distances to the paper (`hybridbalance.forensics.distance`; 0 = every cell as printed) are over the "
-        f"tables the search rebuilds ({', '.join(tables)}); "
-        f"not rebuilt: {default['tables_not_recomputed'] or 'none'}.",
+        f"tables the search rebuilds for every hypothesis ({', '.join(every)}), and the total is their mean"
+        + (
+            f"; {', '.join(some)} only for {', '.join(f'`{h}`' for h in some_of)} (studies.forensics."
+            "stage_two_groups), outside the total"
+            if some
+            else ""
+        )
+        + f"; not rebuilt: {', '.join(unbuilt) or 'none'}.",
         "",
         "## Hypotheses, closest to the paper first",
         "",
@@ -208,8 +227,8 @@ def report_text(
     ]
     for title, name, keys in SIDE_BY_SIDE:
         d_dir, b_dir = h_root / DEFAULT_LEVEL, h_root / str(best["hypothesis"])
-        if not (d_dir / "tables" / f"{name}.csv").is_file():
-            continue
+        if not all((h / "tables" / f"{name}.csv").is_file() for h in (d_dir, b_dir)):
+            continue  # not rebuilt for both (a stage-two group and a one-factor best fit)
         d = side_by_side(name, d_dir, paper_dir, keys)
         b = side_by_side(name, b_dir, paper_dir, keys)
         ours = [c for c in b.columns if c.endswith(" (ours)")]

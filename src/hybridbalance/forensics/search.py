@@ -28,6 +28,7 @@ __all__ = [
     "NOT_RECOMPUTED",
     "hypothesis_id",
     "build_tables",
+    "total_tables",
     "evaluate_hypothesis",
     "factorial",
     "collect",
@@ -37,9 +38,11 @@ __all__ = [
 ]
 
 # The groups of runs a hypothesis recomputes, and the tables each group's runs make
-# (file names under <hypothesis>/tables/). Table 4 (about 50 runs) is not among them.
+# (file names under <hypothesis>/tables/). Table 4 (about 50 runs) is by default a stage-two
+# group only (ForensicsSettings.stage_two_groups).
 TABLE_GROUPS: dict[str, tuple[str, ...]] = {
     "threshold": ("table2_threshold_indices", "table3_five_index"),
+    "sensitivity": ("table4_sensitivity", "table4_sensitivity_candidates", "eq45_mass_threshold_fit"),
     "large_angle": ("table5_large_angle",),
     "smc": ("table6_smc", "table7_recoverability"),
     "pulse": ("pulse_disturbance",),
@@ -77,6 +80,7 @@ def build_tables(
     from hybridbalance.studies.comparison import write_large_angle_table, write_smc_tables
     from hybridbalance.studies.disturbance import write_pulse_table, write_step_table
     from hybridbalance.studies.friction import friction_table
+    from hybridbalance.studies.sensitivity import write_sensitivity_tables
     from hybridbalance.studies.threshold import write_threshold_tables
 
     out = Path(out_dir)
@@ -89,6 +93,12 @@ def build_tables(
     if "threshold" in groups:
         write_threshold_tables(
             groups["threshold"], metrics, files["table2_threshold_indices"], files["table3_five_index"]
+        )
+    if "sensitivity" in groups:  # [{parameter, factor, runs}], as the pipeline's Table 4 rule passes them
+        write_sensitivity_tables(
+            groups["sensitivity"],
+            metrics,
+            *(files[n] for n in ("table4_sensitivity", "table4_sensitivity_candidates", "eq45_mass_threshold_fit")),
         )
     if "large_angle" in groups:
         write_large_angle_table(groups["large_angle"], metrics, files["table5_large_angle"])
@@ -113,15 +123,20 @@ def evaluate_hypothesis(
     cfg: Mapping[str, Any],
     large_angle_runs: Sequence[tuple[str, str]] = (),
     stage: str = "one factor",
+    total_groups: Sequence[str] | None = None,
 ) -> dict[str, Any]:
     """Distances and claim verdicts of one hypothesis whose tables are in ``results_dir/tables``.
 
-    A claim that needs a table the search did not rebuild is ``not recomputed`` (never the
-    default's verdict carried over)."""
+    ``distance_total`` is the mean over the tables of ``total_groups`` (the groups every
+    hypothesis rebuilds; None: every table present), so that a hypothesis with more tables
+    rebuilt (stage two's) has a total comparable with the others'. A claim that needs a table
+    the search did not rebuild is ``not recomputed`` (never the default's verdict carried over)."""
     from hybridbalance.reproduction import evaluate_claims
 
     results_dir = Path(results_dir)
-    per_table, total = distances(results_dir, paper_dir)
+    per_table, total = distances(
+        results_dir, paper_dir, total_of=None if total_groups is None else total_tables(total_groups)
+    )
     claims = evaluate_claims(results_dir, paper_dir, cfg, large_angle_runs)
     verdicts = []
     for _, c in claims.iterrows():
@@ -142,6 +157,15 @@ def evaluate_hypothesis(
         "claims_partly": sum(v["verdict"] == "partly" for v in verdicts),
         "claims": verdicts,
     }
+
+
+def total_tables(groups: Sequence[str]) -> list[str]:
+    """The names of the distance tables (``distance_<name>``) the runs of ``groups`` rebuild."""
+    unknown = set(groups) - set(TABLE_GROUPS)
+    if unknown:
+        raise ValueError(f"unknown table group(s) {sorted(unknown)}; known: {sorted(TABLE_GROUPS)}")
+    files = {name for g in groups for name in TABLE_GROUPS[g]}
+    return [t.name for t in TABLES if Path(t.ours).stem in files]
 
 
 def _merge_disjoint(parts: Sequence[Mapping[str, Any]], where: str) -> dict[str, Any]:
