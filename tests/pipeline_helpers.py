@@ -37,6 +37,10 @@ __all__ = [
     "kill_group",
     "shared_cold_run",
     "import_records",
+    "report_items",
+    "report_results",
+    "rst_words",
+    "html_words",
 ]
 
 REPO = Path(__file__).resolve().parents[1]
@@ -240,3 +244,39 @@ def import_records(work: Path) -> list[dict]:
     ``wildcards``, ``code`` (its declared code inputs) and ``imported`` (source files of the
     ``hybridbalance`` modules loaded at its exit), paths relative to ``work``."""
     return [json.loads(p.read_text()) for p in sorted(_records_dir(work).glob("*.json"))]
+
+
+# ------------------------------------------------------------------ Snakemake's HTML report
+
+_REPORT_ITEM = re.compile(r'report\(\s*"([^"]+)",\s*caption="\.\./report/([^"]+)"', re.S)
+
+
+def report_items(work: Path, exclude: tuple[str, ...] = (), only: tuple[str, ...] = ()) -> dict[str, str]:
+    """Report outputs declared in the rule files the Snakefile includes (``only`` those files, or
+    all but ``exclude``; the patterns may hold {wildcards}) -> their caption file names."""
+    included = re.findall(r'^include:\s*"([^"]+)"', (work / "Snakefile").read_text(), re.M)
+    items = {}
+    for rel in included:
+        if rel in exclude or (only and rel not in only):
+            continue
+        items.update(dict(_REPORT_ITEM.findall((work / rel).read_text())))
+    return items
+
+
+def report_results(text: str) -> dict:
+    """The ``results`` mapping (item path -> data URI, caption, ...) a Snakemake report embeds."""
+    start = text.index("var results = {") + len("var results = ")
+    results, _ = json.JSONDecoder().raw_decode(text, start)
+    return results
+
+
+def rst_words(rst: str) -> list[str]:
+    """The words of a caption file, inline markup (``literal``, **strong**, *emphasis*) removed."""
+    return re.sub(r"``|\*\*|\*", "", rst).split()
+
+
+def html_words(fragment: str) -> list[str]:
+    """The words of an HTML fragment (a rendered caption)."""
+    import html
+
+    return html.unescape(re.sub(r"<[^>]+>", "", fragment)).split()

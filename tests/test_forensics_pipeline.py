@@ -12,7 +12,15 @@ import sys
 import pandas as pd
 import pytest
 import yaml
-from pipeline_helpers import TEST_CONFIG, shared_cold_run, snakemake
+from pipeline_helpers import (
+    TEST_CONFIG,
+    html_words,
+    report_items,
+    report_results,
+    rst_words,
+    shared_cold_run,
+    snakemake,
+)
 
 from hybridbalance.forensics.families import hypotheses, load_families
 from hybridbalance.forensics.search import factorial, hypothesis_id
@@ -52,7 +60,7 @@ def test_every_hypothesis_has_a_row_and_every_claim_a_verdict(forensics):
     assert set(hyp.loc[~rebuilt, "tables_not_recomputed"]) == {"table4"}
     every = [c for c in hyp.columns if c.startswith("distance_table") and c != "distance_table4"] + ["distance_step"]
     assert (hyp["distance_total"] - hyp[every].apply(pd.to_numeric).mean(axis=1)).abs().max() < 1e-12
-    # the search's default rebuilds Table 4 and Eq. 45 from runs of its own: the pipeline's, cell for cell
+    # the search's default builds Table 4 and Eq. 45 with its own table code from the pipeline's runs
     for t in ("table4_sensitivity", "eq45_mass_threshold_fit"):
         ours = pd.read_csv(forensics / f"results/forensics/h/default/tables/{t}.csv", dtype=str, keep_default_na=False)
         pipeline = pd.read_csv(forensics / f"results/tables/{t}.csv", dtype=str, keep_default_na=False)
@@ -95,7 +103,14 @@ def test_a_metrics_only_hypothesis_reuses_the_default_runs_and_changes_its_table
     # the same runs as the default, less the default's stage-two Table 4 runs (threshold runs at the varied m_p, L)
     extra = set(runs["default"]) - set(runs["settling_definition--first-entry"])
     assert set(runs["settling_definition--first-entry"]) < set(runs["default"])
-    assert extra and all(r.startswith("results/forensics/runs/threshold/") for r in extra)
+    assert extra and all(r.startswith("results/runs/threshold/") and "_sw" in r for r in extra)
+    # a run that reads under a hypothesis what it reads under the workflow's config is the pipeline's own
+    assert all(r.startswith("results/runs/") for r in runs["default"])
+    assert all(r.startswith("results/forensics/runs/") for r in runs["u_max--40"])
+    # an NMPC-only change: the LQR's and SMC's runs are the pipeline's, the NMPC's and hybrid's its own
+    mixed = {r: r.startswith("results/runs/") for r in runs["midpoint--as-printed"]}
+    assert all(mixed[r] for r in mixed if "/initial_angle/lqr_" in r or "/initial_angle/smc_" in r)
+    assert not any(mixed[r] for r in mixed if "/nmpc_" in r or "/hybrid_" in r) and not all(mixed.values())
     assert runs["midpoint--as-printed"] != runs["default"]
     assert set(runs["u_max--40"]).isdisjoint(runs["default"])  # u_max is read by every run
     assert len(set().union(*runs.values())) < sum(map(len, runs.values()))  # shared runs run once
@@ -193,3 +208,22 @@ def test_the_forensic_page_renders_every_figure_and_table_in_a_real_browser(fore
     assert check["rows"][0] == len(hyp) and check["rows"][2] == len(bounds) and check["rows"][3] == 14, check
     console = [line for line in r.stderr.splitlines() if ":CONSOLE" in line]
     assert not console, console
+
+
+def test_the_snakemake_report_of_the_forensic_target_embeds_every_forensic_item_with_its_caption(forensics, tmp_path):
+    """``snakemake forensics --report``: every report item of forensics.smk (the two figures, the
+    search's and the certificate's tables, forensics.md) embedded byte for byte, each with the
+    words of its caption file."""
+    import base64
+
+    out = tmp_path / "report.html"
+    snakemake(["-c2", "forensics", "--configfile", TEST_CONFIG, "--report", str(out)], cwd=forensics, timeout=600)
+    results = report_results(out.read_text())
+    items = report_items(forensics, only=("workflow/rules/forensics.smk",))
+    assert len(items) == 9 and not [i for i in items if "{" in i], items
+    for rel, caption_file in items.items():
+        assert rel in results, f"{rel} is not in the report"
+        head, payload = results[rel]["data_uri"].split(",", 1)
+        assert head.endswith(";base64") and base64.b64decode(payload) == (forensics / rel).read_bytes(), rel
+        want = rst_words((forensics / "workflow/report" / caption_file).read_text())
+        assert len(want) >= 10 and html_words(results[rel]["caption"]) == want, (rel, caption_file)

@@ -10,26 +10,27 @@ workflow/rules/*.smk), so a figure added to the workflow is checked without edit
 from __future__ import annotations
 
 import base64
-import html
-import json
 import re
 from pathlib import Path
 
 import pytest
-from pipeline_helpers import TEST_CONFIG, shared_cold_run, snakemake
+from pipeline_helpers import (
+    TEST_CONFIG,
+    html_words,
+    report_items,
+    report_results,
+    rst_words,
+    shared_cold_run,
+    snakemake,
+)
 
 pytestmark = [pytest.mark.pipeline, pytest.mark.slow]
 
-_REPORT_ITEM = re.compile(r'report\(\s*"([^"]+)",\s*caption="\.\./report/([^"]+)"', re.S)
-
 
 def _declared_patterns(work: Path) -> dict[str, str]:
-    """Report outputs of the included rule files (may hold {wildcards}) -> caption file name."""
-    included = re.findall(r'^include:\s*"([^"]+)"', (work / "Snakefile").read_text(), re.M)
-    items = {}
-    for rel in included:
-        items.update(dict(_REPORT_ITEM.findall((work / rel).read_text())))
-    return items
+    """Report outputs of the default target's rule files (the forensic target's items are
+    test_forensics_pipeline's) -> caption file name."""
+    return report_items(work, exclude=("workflow/rules/forensics.smk",))
 
 
 def _declared_items(work: Path, results: dict | None = None) -> dict[str, str]:
@@ -55,22 +56,7 @@ def report(tmp_path_factory):
     # -c: timing_trial asks for workflow.cores threads, which must be defined for the report too.
     snakemake(["-c2", "--configfile", TEST_CONFIG, "--report", str(out)], cwd=work, timeout=300)
     text = out.read_text()
-    start = text.index("var results = {") + len("var results = ")
-    results, _ = json.JSONDecoder().raw_decode(text, start)
-    return work, text, results
-
-
-def _words(text: str) -> list[str]:
-    return text.split()
-
-
-def _rst_text(rst: str) -> list[str]:
-    # inline markup of the captions: ``literal``, **strong**, *emphasis*
-    return _words(re.sub(r"``|\*\*|\*", "", rst))
-
-
-def _html_text(fragment: str) -> list[str]:
-    return _words(html.unescape(re.sub(r"<[^>]+>", "", fragment)))
+    return work, text, report_results(text)
 
 
 def test_report_is_self_contained(report):
@@ -105,16 +91,16 @@ def test_every_item_has_its_caption(report):
     work, _, results = report
     for rel, caption_file in _declared_items(work, results).items():
         rst = (work / "workflow/report" / caption_file).read_text()
-        got = _html_text(results[rel]["caption"])
+        got = html_words(results[rel]["caption"])
         if "{{" in rst:  # a Jinja template (one caption for every rendered table)
             assert "{{" not in " ".join(got), f"{rel}: caption template not rendered"
             # the template's text must read the same with each {{ ... }} filled by some words
-            parts = [" ".join(_rst_text(p)) for p in re.split(r"\{\{[^}]*\}\}", rst)]
+            parts = [" ".join(rst_words(p)) for p in re.split(r"\{\{[^}]*\}\}", rst)]
             assert sum(len(p.split()) for p in parts) >= 10, caption_file
             pattern = r".+?".join(re.escape(p) for p in parts)
             assert re.fullmatch(r"\s*" + pattern.replace(r"\ ", r"\s+") + r"\s*", " ".join(got)), (rel, caption_file)
             continue
-        want = _rst_text(rst)
+        want = rst_words(rst)
         assert len(want) >= 10, caption_file
         assert got == want, (rel, caption_file)
 
@@ -136,4 +122,4 @@ def test_every_item_has_its_caption(report):
 )
 def test_caption_phrases(report, item, phrase):
     _, _, results = report
-    assert " ".join(phrase.split()) in " ".join(_html_text(results[item]["caption"]))
+    assert " ".join(phrase.split()) in " ".join(html_words(results[item]["caption"]))

@@ -480,11 +480,73 @@ def _forensic_run(kind, case, cfg):
     return f"results/forensics/runs/{kind}/{digest}"
 
 
+def _search_run(build, cfg):
+    """One run of a hypothesis: ``build(c)`` gives ``(kind, case, run config, the pipeline's own
+    file prefix for the case, the case's values as the pipeline's file name carries them)`` under
+    a config ``c``. Where the run reads the same under the hypothesis' config ``cfg`` as under the
+    workflow's, and the pipeline's file name carries the case's values exactly, it is the
+    pipeline's own run (the forensic target builds those runs for the default target's claims
+    anyway: one job, not two); else a run of the search's own, named by a digest of what it reads.
+    """
+    kind, case, run_cfg, pipeline, named = build(cfg)
+    if build(config)[:3] == (kind, case, run_cfg) and named == case:
+        return pipeline
+    return _forensic_run(kind, case, run_cfg)
+
+
 def _hypothesis_groups(cfg, names):
     """{group: run prefixes} of one merged config for the groups ``names`` (the smc group:
     [SMC runs, Table 7 runs]; the sensitivity group: [{parameter, factor, runs}], as Table 4's
     rule has them)."""
     from types import SimpleNamespace
+
+    def threshold(theta_sw, mass, length):
+        w = SimpleNamespace(mass=mass, length=length)
+        case = {
+            "theta_sw": float(theta_sw),
+            "mass": float(mass),
+            "length": float(length),
+        }
+        named = {
+            "theta_sw": float(fmt_sw(theta_sw)),
+            "mass": float(fmt_factor(mass)),
+            "length": float(fmt_factor(length)),
+        }
+        prefix = threshold_run(mass, length, theta_sw).removesuffix(".csv")
+        return lambda c: (
+            "threshold",
+            case,
+            threshold_run_config(w, cfg=c),
+            prefix,
+            named,
+        )
+
+    def angle(controller, a):
+        def build(c):
+            d = float(c["studies"]["large_angle"]["duration"])
+            case = {"controller": controller, "angle": float(a), "duration": d}
+            named = {**case, "angle": float(fmt_num(a))}
+            prefix = angle_run(controller, a).removesuffix(".csv")
+            return "angle", case, run_config(controller, cfg=c), prefix, named
+
+        return build
+
+    def disturbance(g, m):
+        case = {"kind": g, "force": float(m)}
+        named = {"kind": g, "force": float(fmt_num(m))}
+        prefix = f"results/runs/{g}/{fmt_num(m)}N"
+        return lambda c: (
+            "disturbance",
+            case,
+            disturbance_run_config(g, cfg=c),
+            prefix,
+            named,
+        )
+
+    def friction(m):
+        case, named = {"mu": float(m)}, {"mu": float(f"{float(m):.3f}")}
+        prefix = f"results/runs/friction/mu{float(m):.3f}"
+        return lambda c: ("friction", case, friction_run_config(cfg=c), prefix, named)
 
     s = cfg["studies"]
     groups = {}
@@ -497,67 +559,42 @@ def _hypothesis_groups(cfg, names):
                     mass, length = (
                         (float(f), 1.0) if parameter == "m_p" else (1.0, float(f))
                     )
-                    w = SimpleNamespace(mass=mass, length=length)
                     runs = [
-                        _forensic_run(
-                            "threshold",
-                            {"theta_sw": float(c), "mass": mass, "length": length},
-                            threshold_run_config(w, cfg=cfg),
-                        )
+                        _search_run(threshold(c, mass, length), cfg)
                         for c in sens["candidates"]
                     ]
                     groups[g].append(
                         {"parameter": parameter, "factor": float(f), "runs": runs}
                     )
         elif g == "threshold":
-            w = SimpleNamespace(mass=1, length=1)
             groups[g] = [
-                _forensic_run(
-                    "threshold",
-                    {"theta_sw": float(c), "mass": 1.0, "length": 1.0},
-                    threshold_run_config(w, cfg=cfg),
-                )
+                _search_run(threshold(c, 1.0, 1.0), cfg)
                 for c in s["threshold"]["candidates"]
             ]
-        elif g in ("large_angle", "smc"):
-            angle = lambda c, a, d: _forensic_run(
-                "angle",
-                {"controller": c, "angle": float(a), "duration": float(d)},
-                run_config(c, cfg=cfg),
-            )
-            d = s["large_angle"]["duration"]
-            if g == "large_angle":
-                la = s["large_angle"]
-                groups[g] = [
-                    angle(c, a, d)
-                    for a in la["initial_angles_deg"]
-                    for c in la["controllers"]
-                ]
-            else:
-                sb = s["smc_benchmark"]
-                groups[g] = [
-                    [angle("smc", a, d) for a in sb["initial_angles_deg"]],
-                    [
-                        angle(c, a, d)
-                        for c in sb["controllers"]
-                        for a in sb["initial_angles_deg"]
-                    ],
-                ]
+        elif g == "large_angle":
+            la = s["large_angle"]
+            groups[g] = [
+                _search_run(angle(c, a), cfg)
+                for a in la["initial_angles_deg"]
+                for c in la["controllers"]
+            ]
+        elif g == "smc":
+            sb = s["smc_benchmark"]
+            groups[g] = [
+                [_search_run(angle("smc", a), cfg) for a in sb["initial_angles_deg"]],
+                [
+                    _search_run(angle(c, a), cfg)
+                    for c in sb["controllers"]
+                    for a in sb["initial_angles_deg"]
+                ],
+            ]
         elif g in ("pulse", "step"):
             groups[g] = [
-                _forensic_run(
-                    "disturbance",
-                    {"kind": g, "force": float(m)},
-                    disturbance_run_config(g, cfg=cfg),
-                )
-                for m in s[g]["magnitudes_N"]
+                _search_run(disturbance(g, m), cfg) for m in s[g]["magnitudes_N"]
             ]
         else:
             groups[g] = [
-                _forensic_run(
-                    "friction", {"mu": float(m)}, friction_run_config(cfg=cfg)
-                )
-                for m in s["friction"]["coefficients"]
+                _search_run(friction(m), cfg) for m in s["friction"]["coefficients"]
             ]
     return groups
 

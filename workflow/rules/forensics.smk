@@ -27,7 +27,11 @@ rule time_optimal_bounds:
         rows=time_optimal_jobs(),
         code=code("time_optimal_bounds", controllers=[], plants=[]),
     output:
-        table="results/forensics/time_optimal_bounds.csv",
+        table=report(
+            "results/forensics/time_optimal_bounds.csv",
+            caption="../report/forensic_tables.rst",
+            category="Forensic reproduction",
+        ),
     log:
         "logs/time_optimal_bounds/time_optimal_bounds.log",
     conda:
@@ -42,7 +46,11 @@ rule time_optimal_claims:
         paper=["config/paper/table5_large_angle.csv", "config/paper/table6_smc.csv"],
         code=code("time_optimal_claims", controllers=[], plants=[]),
     output:
-        table="results/forensics/time_optimal_claims.csv",
+        table=report(
+            "results/forensics/time_optimal_claims.csv",
+            caption="../report/forensic_tables.rst",
+            category="Forensic reproduction",
+        ),
     log:
         "logs/time_optimal_claims/time_optimal_claims.log",
     benchmark:
@@ -121,11 +129,41 @@ rule forensic_search:
         summaries=lambda w: forensic_summaries(1) + forensic_summaries(2),
         code=code("forensic_search", controllers=[], plants=[]),
     output:
-        hypotheses="results/forensics/hypotheses.csv",
-        claims="results/forensics/claim_sensitivity.csv",
+        hypotheses=report(
+            "results/forensics/hypotheses.csv",
+            caption="../report/forensic_tables.rst",
+            category="Forensic reproduction",
+        ),
+        claims=report(
+            "results/forensics/claim_sensitivity.csv",
+            caption="../report/forensic_tables.rst",
+            category="Forensic reproduction",
+        ),
         paper_fit=FORENSICS["paper_fit"],
-        tornado=figure("fig_forensics_tornado"),
-        matrix=figure("fig_forensics_verdicts"),
+        tornado=[
+            report(
+                "paper_figures/fig_forensics_tornado.pdf",
+                caption="../report/fig_forensics_tornado.rst",
+                category="Forensic reproduction",
+            ),
+            report(
+                "paper_figures/fig_forensics_tornado.png",
+                caption="../report/fig_forensics_tornado.rst",
+                category="Forensic reproduction",
+            ),
+        ],
+        matrix=[
+            report(
+                "paper_figures/fig_forensics_verdicts.pdf",
+                caption="../report/fig_forensics_verdicts.rst",
+                category="Forensic reproduction",
+            ),
+            report(
+                "paper_figures/fig_forensics_verdicts.png",
+                caption="../report/fig_forensics_verdicts.rst",
+                category="Forensic reproduction",
+            ),
+        ],
     log:
         "logs/forensic_search/forensic_search.log",
     conda:
@@ -148,7 +186,11 @@ rule forensic_report:
         code=code("forensic_report", controllers=[], plants=[]),
     output:
         claims="results/forensics/claims.csv",
-        report="paper_figures/forensics.md",
+        report=report(
+            "paper_figures/forensics.md",
+            caption="../report/forensics.rst",
+            category="Forensic reproduction",
+        ),
         page="paper_figures/forensics.html",
     log:
         "logs/forensic_report/forensic_report.log",
