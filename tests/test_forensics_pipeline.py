@@ -108,8 +108,9 @@ def test_a_metrics_only_hypothesis_reuses_the_default_runs_and_changes_its_table
     assert all(r.startswith("results/runs/") for r in runs["default"])
     assert all(r.startswith("results/forensics/runs/") for r in runs["u_max--40"])
     # an NMPC-only change: the LQR's and SMC's runs are the pipeline's, the NMPC's and hybrid's its own
+    lqr_smc = {r for r in runs["default"] if "/initial_angle/lqr_" in r or "/initial_angle/smc_" in r}
+    assert lqr_smc and lqr_smc <= set(runs["midpoint--as-printed"])
     mixed = {r: r.startswith("results/runs/") for r in runs["midpoint--as-printed"]}
-    assert all(mixed[r] for r in mixed if "/initial_angle/lqr_" in r or "/initial_angle/smc_" in r)
     assert not any(mixed[r] for r in mixed if "/nmpc_" in r or "/hybrid_" in r) and not all(mixed.values())
     assert runs["midpoint--as-printed"] != runs["default"]
     assert set(runs["u_max--40"]).isdisjoint(runs["default"])  # u_max is read by every run

@@ -55,6 +55,36 @@ def test_patched_scheduler_keeps_one_pending_timer_and_still_wakes():
     assert a.timers == 0  # the original method is not called
 
 
+def test_a_shorter_request_than_the_pending_timer_gets_its_own():
+    cls = _fake_scheduler_class()
+    scheduler_patch.apply(cls)
+    s = cls()
+    s._schedule_reevalutation(0.5)  # e.g. a queue-input wait
+    s._schedule_reevalutation(0.01)  # a rate-limit re-check: earlier, so a timer of its own
+    s._schedule_reevalutation(0.6)  # later than a pending one: none
+    assert _wakeups(s) == 1
+    assert _wakeups(s, wait=0.6) == 1  # the 0.5 s timer, and nothing after it
+
+
+def test_the_pass_a_timer_wakes_can_schedule_the_next_timer():
+    """The woken loop asks for the next timer at once: the fired one must no longer count as pending."""
+    cls = _fake_scheduler_class()
+    scheduler_patch.apply(cls)
+    s = cls()
+    woken = []
+
+    class Loop:  # release() runs the next pass synchronously, before the timer thread returns
+        def release(self):
+            woken.append(time.monotonic())
+            if len(woken) == 1:
+                s._schedule_reevalutation(0.01)
+
+    s._open_jobs = Loop()
+    s._schedule_reevalutation(0.01)
+    time.sleep(0.2)
+    assert len(woken) == 2
+
+
 def test_class_without_the_method_is_left_alone():
     class Other:
         pass
@@ -63,7 +93,17 @@ def test_class_without_the_method_is_left_alone():
     assert not hasattr(Other, "_schedule_reevalutation")
 
 
-def test_pinned_snakemake_has_the_method_the_patch_replaces():
+def test_pinned_snakemake_has_the_method_the_patch_replaces_and_the_semaphore_it_releases():
+    import inspect
+
     from snakemake.scheduling.job_scheduler import JobScheduler
 
     assert callable(getattr(JobScheduler, "_schedule_reevalutation", None))
+    # the patch's timer releases the loop's semaphore, as the method it replaces does
+    assert "self._open_jobs = threading.Semaphore(" in inspect.getsource(JobScheduler.__init__)
+    assert "self._open_jobs.release()" in inspect.getsource(JobScheduler._schedule_reevalutation)
+
+
+def test_the_workflow_applies_the_patch():
+    text = (REPO / "workflow" / "rules" / "common.smk").read_text()
+    assert "import scheduler_patch\n" in text and "if not scheduler_patch.apply():" in text

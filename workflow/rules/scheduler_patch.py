@@ -11,16 +11,21 @@ forensics` (about 300 ready jobs of about 40 inputs each, one pass 28 ms): 1 pas
 the start, 15 per second after 30 s, and the Snakemake process at about 93 % of a core for the
 rest of the run (8.7 of the run's 33 core-minutes; README, "Forensic reproduction").
 
-:func:`apply` replaces the method by one that schedules a timer only when none is pending. The
-rate limit is still re-checked a timespan after any pass (a pending timer wakes the loop, and that
-pass schedules the next one), so no wake-up the limit needs is lost; the jobs, their order and
-their outputs are what Snakemake's own scheduler chooses. Upstream: snakemake/snakemake PR 3744
-(open) reports the extra passes; this module goes when a pinned Snakemake has no chains.
+:func:`apply` replaces the method by one that starts a timer only when no pending timer of the
+scheduler wakes the loop at or before the requested time. So one chain remains (a second's wake-up
+is pending whenever a pass asks for the next), and a shorter request than the pending one (a rate
+limit of 1 s while a 10 s queue-input wait is pending) still gets its own timer. The jobs, their
+order and their outputs are what Snakemake's own scheduler chooses. A rate-limit re-check can come
+later than unpatched, by at most one timespan: a pass that finds every slot taken while an earlier
+pass' timer is pending waits for that timer and the timer of the pass it wakes. With the default
+``100/1s`` and two cores the limit never binds. Upstream: snakemake/snakemake PR 3744 (open)
+reports the extra passes; this module goes when a pinned Snakemake has no chains.
 """
 
 from __future__ import annotations
 
 import threading
+import time
 
 PATCHED = "_hybridbalance_one_pending_timer"
 
@@ -37,14 +42,16 @@ def apply(scheduler_class=None) -> bool:
         return True
 
     def _schedule_reevalutation(self, delay) -> None:
+        due = time.monotonic() + delay
         with _guard(self):
-            if getattr(self, "_hb_timer_pending", False):
+            pending = self.__dict__.setdefault("_hb_pending_timers", [])  # their due times
+            if any(d <= due for d in pending):
                 return
-            self._hb_timer_pending = True
+            pending.append(due)
 
         def wake() -> None:
-            with _guard(self):
-                self._hb_timer_pending = False
+            with _guard(self):  # before the release: the pass it wakes may ask for the next timer
+                pending.remove(due)
             self._open_jobs.release()
 
         threading.Timer(delay, wake).start()
@@ -58,7 +65,7 @@ _GUARDS_LOCK = threading.Lock()
 
 
 def _guard(scheduler) -> threading.Lock:
-    """A lock of the scheduler's own for the pending flag (not its ``_lock``: the loop may hold
+    """A lock of the scheduler's own for its pending timers (not its ``_lock``: the loop may hold
     that one when it schedules)."""
     with _GUARDS_LOCK:
         lock = scheduler.__dict__.get("_hb_timer_lock")
