@@ -132,13 +132,20 @@ def test_the_paper_is_at_distance_zero_from_itself(tmp_path):
     assert step.cells == 3
 
 
-def test_absent_tables_are_not_computed_and_the_total_is_the_mean_of_the_rest(tmp_path):
+def _table7_flipped_and_table4_as_printed(tmp_path):
+    """Our tables: Table 7 with its first outcome flipped, Table 4 as the paper prints it; returns
+    the paper's Table 7."""
     (tmp_path / "tables").mkdir()
     paper7 = pd.read_csv(PAPER / "table7_recoverability.csv", dtype=str)
     flipped = paper7.copy()
     flipped.loc[0, "outcome"] = "failed" if paper7.loc[0, "outcome"] == "stable" else "stable"
     flipped.to_csv(tmp_path / "tables" / "table7_recoverability.csv", index=False)
     shutil.copy(PAPER / "table4_sensitivity.csv", tmp_path / "tables" / "table4_sensitivity.csv")
+    return paper7
+
+
+def test_absent_tables_are_not_computed_and_the_total_is_the_mean_of_the_rest(tmp_path):
+    paper7 = _table7_flipped_and_table4_as_printed(tmp_path)
     tables, total = distances(tmp_path, PAPER)
     by = {d.table: d for d in tables}
     assert by["table7"].distance == pytest.approx(PENALTY / len(paper7))
@@ -151,12 +158,7 @@ def test_absent_tables_are_not_computed_and_the_total_is_the_mean_of_the_rest(tm
 
 def test_the_total_is_the_mean_over_the_named_tables_only(tmp_path):
     """Stage two's Table 4 stays out of a total over the groups every hypothesis rebuilds."""
-    (tmp_path / "tables").mkdir()
-    paper7 = pd.read_csv(PAPER / "table7_recoverability.csv", dtype=str)
-    flipped = paper7.copy()
-    flipped.loc[0, "outcome"] = "failed" if paper7.loc[0, "outcome"] == "stable" else "stable"
-    flipped.to_csv(tmp_path / "tables" / "table7_recoverability.csv", index=False)
-    shutil.copy(PAPER / "table4_sensitivity.csv", tmp_path / "tables" / "table4_sensitivity.csv")
+    paper7 = _table7_flipped_and_table4_as_printed(tmp_path)
     by_all = distances(tmp_path, PAPER)[1]
     tables, total = distances(tmp_path, PAPER, total_of=["table7", "table5"])  # table5 absent: skipped
     assert total == pytest.approx(PENALTY / len(paper7)) and by_all == pytest.approx(total / 2)

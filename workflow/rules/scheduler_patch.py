@@ -61,14 +61,7 @@ def apply(scheduler_class=None) -> bool:
     return True
 
 
-_GUARDS_LOCK = threading.Lock()
-
-
 def _guard(scheduler) -> threading.Lock:
     """A lock of the scheduler's own for its pending timers (not its ``_lock``: the loop may hold
-    that one when it schedules)."""
-    with _GUARDS_LOCK:
-        lock = scheduler.__dict__.get("_hb_timer_lock")
-        if lock is None:
-            lock = scheduler.__dict__["_hb_timer_lock"] = threading.Lock()
-        return lock
+    that one when it schedules); ``dict.setdefault`` makes its creation atomic."""
+    return scheduler.__dict__.setdefault("_hb_timer_lock", threading.Lock())

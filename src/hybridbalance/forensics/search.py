@@ -14,7 +14,7 @@ from __future__ import annotations
 import itertools
 import json
 import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -85,10 +85,7 @@ def build_tables(
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    unknown = set(groups) - set(TABLE_GROUPS)
-    if unknown:
-        raise ValueError(f"unknown table group(s) {sorted(unknown)}; known: {sorted(TABLE_GROUPS)}")
-    files = {name: out / f"{name}.csv" for g in groups for name in TABLE_GROUPS[g]}
+    files = {name: out / f"{name}.csv" for name in _group_tables(groups)}
     metrics = {"metrics": cfg["metrics"]}
     if "threshold" in groups:
         write_threshold_tables(
@@ -159,12 +156,17 @@ def evaluate_hypothesis(
     }
 
 
-def total_tables(groups: Sequence[str]) -> list[str]:
-    """The names of the distance tables (``distance_<name>``) the runs of ``groups`` rebuild."""
+def _group_tables(groups: Iterable[str]) -> list[str]:
+    """The table files (names under ``tables/``) the runs of ``groups`` make; an unknown group raises."""
     unknown = set(groups) - set(TABLE_GROUPS)
     if unknown:
         raise ValueError(f"unknown table group(s) {sorted(unknown)}; known: {sorted(TABLE_GROUPS)}")
-    files = {name for g in groups for name in TABLE_GROUPS[g]}
+    return [name for g in groups for name in TABLE_GROUPS[g]]
+
+
+def total_tables(groups: Sequence[str]) -> list[str]:
+    """The names of the distance tables (``distance_<name>``) the runs of ``groups`` rebuild."""
+    files = set(_group_tables(groups))
     return [t.name for t in TABLES if Path(t.ours).stem in files]
 
 
