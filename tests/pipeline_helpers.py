@@ -36,6 +36,7 @@ __all__ = [
     "start_snakemake",
     "kill_group",
     "shared_cold_run",
+    "pipeline_env",
     "import_records",
     "report_items",
     "report_results",
@@ -76,6 +77,12 @@ def copy_repository(dest: Path) -> Path:
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(REPO / name, target)
     return dest
+
+
+def pipeline_env(cwd: Path) -> dict:
+    """The environment the pipeline tests run Snakemake in: the copy's ``src`` first on
+    ``PYTHONPATH``, this interpreter's ``bin`` first on ``PATH``."""
+    return _env(cwd)
 
 
 def _env(cwd: Path, record_imports: Path | None = None) -> dict:

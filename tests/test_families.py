@@ -30,6 +30,22 @@ def test_the_committed_families_load_and_each_level_changes_the_settings():
     assert len(hyps) == 1 + sum(len(f.levels) for f in fams)
 
 
+@pytest.mark.parametrize(
+    "paths", [["config/test/config.yaml"], ["config/test/config.yaml", "config/test/forensics_small.yaml"]]
+)
+def test_the_test_configs_families_load_and_each_level_changes_the_settings(paths):
+    """The families files of the pipeline and SLURM tests of the search: a typo fails here, not
+    minutes into a pipeline run."""
+    from hybridbalance.config import load_config
+
+    cfg = load_config([REPO / p for p in paths])
+    fams = load_families(REPO / cfg["studies"]["forensics"]["families"], cfg)
+    assert fams
+    for f in fams:
+        for h in f.levels:
+            assert Settings().with_overrides(h.overrides) != Settings(), (f.name, h.level)
+
+
 def test_overrides_text_is_flat_and_sorted():
     assert overrides_text({"nmpc": {"solver": "rti", "max_iter": 1}, "a": 2}) == "a=2; nmpc.max_iter=1; nmpc.solver=rti"
 

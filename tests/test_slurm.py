@@ -2,7 +2,8 @@
 
 A single-node SLURM cluster (Debian's ``slurm-wlm`` and ``munge``) is started on this machine by
 ``tests/slurm/start_cluster.sh``; workflows are run through it with the project's profile
-``workflow/profiles/slurm`` and compared with a local run of the same workflow. The cluster is shut
+``workflow/profiles/slurm`` and compared with a local run of the same workflow: a demo workflow, the
+Monte-Carlo study and the forensic search (with its checkpoint), each on the test configuration. The cluster is shut
 down by ``tests/slurm/stop_cluster.sh`` even when a test fails.
 
 Skips (with the reason) when not root or when SLURM is not installed, unless ``CI`` is set: under
@@ -131,14 +132,15 @@ def _snakemake_env() -> dict[str, str]:
     return env
 
 
-def run_locally(snakefile_dir, targets=(), extra_args=(), timeout=DEMO_TIMEOUT):
-    """Run Snakemake locally on 2 cores in `snakefile_dir`; return the CompletedProcess."""
+def run_locally(snakefile_dir, targets=(), extra_args=(), timeout=DEMO_TIMEOUT, env=None):
+    """Run Snakemake locally on 2 cores in `snakefile_dir` (environment `env`, as in
+    `run_through_slurm`); return the CompletedProcess."""
     # Targets first: an option taking several values (--forcerun) would swallow them otherwise.
     cmd = [sys.executable, "-m", "snakemake", *targets, "--cores", "2", *extra_args]
-    return _run_bounded(cmd, snakefile_dir, timeout, env=_snakemake_env())
+    return _run_bounded(cmd, snakefile_dir, timeout, env=env or _snakemake_env())
 
 
-def run_through_slurm(snakefile_dir, targets=(), extra_args=(), timeout=DEMO_TIMEOUT):
+def run_through_slurm(snakefile_dir, targets=(), extra_args=(), timeout=DEMO_TIMEOUT, env=None):
     """Run Snakemake in `snakefile_dir` with the SLURM profile on the running test cluster.
 
     Parameters
@@ -152,6 +154,9 @@ def run_through_slurm(snakefile_dir, targets=(), extra_args=(), timeout=DEMO_TIM
         More Snakemake arguments, after the profile and SLURM_TEST_ARGS (so they win).
     timeout : float
         Wall-time bound in seconds; the run's process group is killed when it is exceeded.
+    env : dict, optional
+        The run's environment (default: this one with this interpreter's bin first on PATH);
+        ``sbatch --export=ALL`` hands it to every job.
 
     Returns
     -------
@@ -168,7 +173,7 @@ def run_through_slurm(snakefile_dir, targets=(), extra_args=(), timeout=DEMO_TIM
         *SLURM_TEST_ARGS,
         *extra_args,
     ]
-    return _run_bounded(cmd, snakefile_dir, timeout, env=_snakemake_env())
+    return _run_bounded(cmd, snakefile_dir, timeout, env=env or _snakemake_env())
 
 
 def _explain(result: subprocess.CompletedProcess, workdir: Path, state_dir: Path | None = None) -> str:
@@ -299,8 +304,10 @@ def _copy_repo(dest: Path) -> None:
 
 
 # One line per submission in the output of snakemake-executor-plugin-slurm 2.x (pinned in
-# environment.lock): "Job 1 has been submitted with SLURM jobid 7 (log: .../slurm_logs/rule_<rule>/...".
+# environment.lock): "Job 1 has been submitted with SLURM jobid 7 (log: .../slurm_logs/rule_<rule>/..."
+# (a group job of the profile's `groups`: ".../slurm_logs/group_<group>/...").
 SUBMITTED = re.compile(r"Job (\d+) has been submitted with SLURM jobid (\d+) \(log: \S*/slurm_logs/rule_(\w+)/")
+SUBMITTED_GROUP = re.compile(r"has been submitted with SLURM jobid (\d+) \(log: \S*/slurm_logs/group_(\w+)/")
 STEPS_DONE = re.compile(r"^(\d+) of (\d+) steps \(100%\) done$", re.MULTILINE)
 
 
@@ -384,3 +391,65 @@ def test_pipeline_through_slurm(request, tmp_path):
     for rel in sorted(produced["local"]):
         local = (tmp_path / "local" / rel).read_bytes()
         assert (tmp_path / "slurm" / rel).read_bytes() == local, f"{rel} differs between SLURM and local"
+
+
+# The forensic search (target `forensics`, with its checkpoint between the two stages) through SLURM
+# and locally, on the test configuration with a smaller grid on top (FORENSIC_CONFIG; the default
+# search of the test configuration, 163 jobs, took 22.6 min through the test cluster against 3.7 min
+# locally, byte-identical, once). Both runs start from a copy of the session's cold run of the
+# default target, so only the search's own jobs run. Produced files with these suffixes must be
+# byte-identical (figures are not compared: PDF/PNG metadata carry timestamps).
+FORENSIC_CONFIG: tuple[str, ...] = ("config/test/config.yaml", "config/test/forensics_small.yaml")
+FORENSIC_COMPARED_SUFFIXES: tuple[str, ...] = (".csv", ".json", ".txt", ".yaml", ".md")
+
+
+def _produced(root: Path, base: dict[str, tuple[int, int]], suffixes) -> set[str]:
+    """Files under `root` (outside .snakemake/ and logs/) new or changed since `base`, by suffix."""
+    return {
+        rel
+        for rel, stamp in _snapshot(root).items()
+        if base.get(rel) != stamp and Path(rel).suffix in suffixes and Path(rel).parts[0] != "logs"
+    }
+
+
+@pytest.mark.slow
+@pytest.mark.slurm
+@pytest.mark.pipeline
+def test_forensic_search_through_slurm_equals_local(request, tmp_path_factory):
+    """`snakemake forensics` through the project's profile, unchanged: the same files as the local
+    run, byte for byte (stage one, the checkpoint's choice of stage-two hypotheses, stage two, the
+    report), and every job but the target rule submitted to SLURM (none ran on the login node)."""
+    from pipeline_helpers import pipeline_env, shared_cold_run
+
+    shared, _ = shared_cold_run(tmp_path_factory)
+    slurm_cluster = request.getfixturevalue("slurm_cluster")
+    base = _snapshot(shared)
+    args = ("--configfile", *FORENSIC_CONFIG)
+    runs, produced = {}, {}
+    for mode in ("local", "slurm"):
+        work = tmp_path_factory.mktemp(f"forensics_{mode}") / "repo"
+        shutil.copytree(shared, work, symlinks=True)
+        t0 = time.monotonic()
+        if mode == "local":
+            result = run_locally(work, ("forensics",), args, timeout=PIPELINE_TIMEOUT, env=pipeline_env(work))
+        else:
+            result = run_through_slurm(work, ("forensics",), args, timeout=PIPELINE_TIMEOUT, env=pipeline_env(work))
+        _record_timing(f"forensics_{mode}_s", time.monotonic() - t0)
+        assert result.returncode == 0, _explain(result, work, slurm_cluster)
+        assert "rule reproduction_report" not in result.stdout  # the default target is up to date
+        runs[mode], produced[mode] = (work, result.stdout), _produced(work, base, FORENSIC_COMPARED_SUFFIXES)
+
+    local, slurm = runs["local"][0], runs["slurm"][0]
+    assert {"results/forensics/hypotheses.csv", "results/forensics/paper_fit.yaml"} <= produced["local"]
+    stage_two = [h for h in (local / "results/forensics/h").iterdir() if "+" in h.name]
+    assert stage_two, "no stage-two hypothesis: the checkpoint chose nothing"
+    assert produced["slurm"] == produced["local"], sorted(produced["slurm"] ^ produced["local"])
+    for rel in sorted(produced["local"]):
+        assert (slurm / rel).read_bytes() == (local / rel).read_bytes(), f"{rel} differs between SLURM and local"
+
+    # Every job but the target rule `forensics` (inputs only, run by Snakemake itself) went to SLURM.
+    out, jobs = runs["slurm"][1], _total_steps(runs["local"][1])
+    submitted = _submissions(out)
+    assert _total_steps(out) == jobs and len({job for job, _, _ in submitted}) == jobs - 1, submitted
+    assert re.findall(r"^localrule (\w+):", out, re.MULTILINE) == ["forensics"]
+    assert {"forensic_one_factor", "forensic_search", "forensic_report"} <= {rule for _, _, rule in submitted}
