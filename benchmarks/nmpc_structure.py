@@ -16,10 +16,13 @@ lifted NLP that they accept:
 It has the same optimum as the controller's compact NLP (twice the variables), and is
 solved here by fatrop (manual structure), SQP + HPIPM, and SQP + qrqp for reference,
 each in a closed loop from 45 deg on the ODE plant, next to the controller's own default
-(compact NLP, SQP + qrqp). Prints one JSON object per configuration (median/max ms per
-solve, iterations, failures, max pitch difference to the controller's default).
+(compact NLP, SQP + qrqp). SQP runs with the exact Hessian and with the Gauss-Newton one
+(:func:`gauss_newton_hess_lag`: the cost's constant Hessian alone, positive semi-definite,
+so HPIPM gets convex QPs), the latter on the compact NLP too. Prints one JSON object per
+configuration (median/max ms per solve, iterations, failures, max pitch difference to the
+controller's default).
 
-Usage: ``python benchmarks/nmpc_structure.py [--theta0 DEG] [--duration S]``.
+Usage: ``python benchmarks/nmpc_structure.py [--theta0 DEG] [--duration S] [--gn-max-iter N]``.
 """
 
 from __future__ import annotations
@@ -29,6 +32,7 @@ import json
 import math
 import sys
 import time
+from dataclasses import replace
 
 import numpy as np
 
@@ -41,13 +45,55 @@ from hybridbalance.plants.ode import ODEPlant
 from hybridbalance.simulate import simulate
 
 
+def gauss_newton_hess_lag(w, p, J, ng: int):
+    """``sqpmethod``'s ``hess_lag`` option for the Gauss-Newton Hessian: ``lam_f * d2J/dw2`` (the
+    cost's own curvature; the constraints' is dropped), for the NLP with decision vector ``w``,
+    parameter ``p``, cost ``J`` and ``ng`` constraints. The full matrix: CasADi 3.8's sqpmethod
+    asserts a symmetric sparsity, which an upper triangle of a Hessian with structural
+    off-diagonal entries is not."""
+    import casadi as ca
+
+    Sym = type(w)
+    lam_f, lam_g = Sym.sym("lam_f"), Sym.sym("lam_g", ng)
+    H = ca.hessian(J, w)[0]
+    fn = ca.Function("hess_lag", [w, p, lam_f, lam_g], [lam_f * H], ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])
+    return fn.expand() if Sym is ca.MX else fn
+
+
+def compact_gauss_newton(P, u_max, dt, max_iter: int) -> NMPCController:
+    """The controller's own NLP (compact, SQP + qrqp) with the Gauss-Newton Hessian of its cost,
+    read from the default controller's NLP (the solver's oracle), and ``max_iter`` SQP iterations."""
+    import casadi as ca
+
+    oracle = NMPCController(P, u_max, dt).problem.solver.oracle()  # (x, p) -> (f, g)
+    w, p = ca.MX.sym("w", oracle.size1_in(0)), ca.MX.sym("p", oracle.size1_in(1))
+    J = oracle(w, p)[0]
+    hess = gauss_newton_hess_lag(w, p, J, oracle.size1_out(1))
+    s = replace(NMPCSettings(), max_iter=max_iter, solver_options={"hess_lag": hess})
+    return NMPCController(P, u_max, dt, s)
+
+
 class LiftedNMPC:
     """Receding-horizon NMPC on the lifted NLP; primal-dual warm start by shifting stages
     (keyword calls with NumPy arrays: the bookkeeping is not tuned like the controller's)."""
 
     name = "nmpc_lifted"
 
-    def __init__(self, plugin: str, params: Parameters, u_max: float, dt: float, s: NMPCSettings, qpsol: str = "qrqp"):
+    def __init__(
+        self,
+        plugin: str,
+        params: Parameters,
+        u_max: float,
+        dt: float,
+        s: NMPCSettings,
+        qpsol: str = "qrqp",
+        hessian: str = "exact",
+        max_iter: int | None = None,
+    ):
+        """``hessian``: 'exact' (the Lagrangian's) or 'gauss_newton' (the cost's alone: Eq. 38 is
+        quadratic, so it is the constant, positive semi-definite block diagonal of Q and R, given
+        to ``sqpmethod`` as its ``hess_lag``; the defects' curvature is dropped). ``max_iter``:
+        the SQP iteration limit (default the settings'; Gauss-Newton converges linearly)."""
         import casadi as ca
 
         N = self.N = s.horizon
@@ -111,10 +157,14 @@ class LiftedNMPC:
                     "print_status": False,
                     "tol_pr": s.tol,
                     "tol_du": s.tol,
-                    "max_iter": s.max_iter,
+                    "max_iter": int(max_iter or s.max_iter),
                     "error_on_fail": False,
                 }
             )
+            if hessian == "gauss_newton":
+                opts["hess_lag"] = gauss_newton_hess_lag(ca.vertcat(*w), p, J, self.ng)
+            elif hessian != "exact":
+                raise ValueError(f"hessian must be 'exact' or 'gauss_newton', not {hessian!r}")
         self.solver = ca.nlpsol(
             "lifted",
             plugin if plugin == "fatrop" else "sqpmethod",
@@ -207,6 +257,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--theta0", type=float, default=45.0, help="initial pitch (deg)")
     ap.add_argument("--duration", type=float, default=4.0, help="simulated seconds")
+    ap.add_argument("--gn-max-iter", type=int, default=100, help="SQP iteration limit with the Gauss-Newton Hessian")
     a = ap.parse_args(argv)
     P, dt, u_max = Parameters(), 0.02, 80.0
     x0 = [0.0, math.radians(a.theta0), 0.0, 0.0]
@@ -226,13 +277,43 @@ def main(argv=None) -> int:
         ),
         flush=True,
     )
-    for name, plugin, qpsol in (
-        ("lifted_fatrop", "fatrop", None),
-        ("lifted_sqp_hpipm", "sqpmethod", "hpipm"),
-        ("lifted_sqp_qrqp", "sqpmethod", "qrqp"),
+    gn = compact_gauss_newton(P, u_max, dt, a.gn_max_iter)
+    rec = simulate(gn, ODEPlant(P), x0, a.duration, dt)
+    st = gn.statistics()
+    n = min(len(rec.x), len(ref.x))
+    print(
+        json.dumps(
+            {
+                "config": "compact_sqp_qrqp_gauss_newton",
+                "theta0_deg": a.theta0,
+                "median_ms": st["solve_time_median_s"] * 1e3,
+                "max_ms": st["solve_time_max_s"] * 1e3,
+                "iterations": st["iterations_total"],
+                "failures": st["failures"],
+                "outcome": rec.outcome,
+                "max_theta_diff_rad": float(np.max(np.abs(rec.x[:n, 1] - ref.x[:n, 1]))),
+            }
+        ),
+        flush=True,
+    )
+    for name, plugin, qpsol, hessian in (
+        ("lifted_fatrop", "fatrop", None, "exact"),
+        ("lifted_sqp_hpipm", "sqpmethod", "hpipm", "exact"),
+        ("lifted_sqp_qrqp", "sqpmethod", "qrqp", "exact"),
+        ("lifted_sqp_hpipm_gauss_newton", "sqpmethod", "hpipm", "gauss_newton"),
+        ("lifted_sqp_qrqp_gauss_newton", "sqpmethod", "qrqp", "gauss_newton"),
     ):
         try:
-            c = LiftedNMPC(plugin, P, u_max, dt, NMPCSettings(), qpsol or "qrqp")
+            c = LiftedNMPC(
+                plugin,
+                P,
+                u_max,
+                dt,
+                NMPCSettings(),
+                qpsol or "qrqp",
+                hessian,
+                a.gn_max_iter if hessian != "exact" else None,
+            )
             rec = simulate(c, ODEPlant(P), x0, a.duration, dt)
         except Exception as exc:
             print(

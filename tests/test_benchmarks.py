@@ -1,4 +1,5 @@
-"""The NMPC benchmark's verdict logic (benchmarks/nmpc_speed.py): which configuration is judged, and how."""
+"""The NMPC benchmarks: nmpc_speed.py's verdict logic (which configuration is judged, and how), and
+nmpc_structure.py's Gauss-Newton Hessian."""
 
 from __future__ import annotations
 
@@ -11,6 +12,46 @@ _PATH = Path(__file__).resolve().parents[1] / "benchmarks" / "nmpc_speed.py"
 _spec = importlib.util.spec_from_file_location("nmpc_speed", _PATH)
 bench = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(bench)
+_spec = importlib.util.spec_from_file_location("nmpc_structure", _PATH.with_name("nmpc_structure.py"))
+structure = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(structure)
+
+
+def test_gauss_newton_hess_lag_is_the_cost_hessian_alone():
+    """On a toy NLP: 2 lam_f Q, whatever x, p and the constraints' multipliers."""
+    import casadi as ca
+    import numpy as np
+
+    x, p = ca.SX.sym("x", 2), ca.SX.sym("p")
+    Q = np.array([[3.0, 1.0], [1.0, 2.0]])
+    J = ca.mtimes([x.T, Q, x]) + p * x[0]
+    h = structure.gauss_newton_hess_lag(x, p, J, ng=1)
+    args = [ca.DM([0.7, -2.0]), 5.0, 0.5, 9.0]  # lam_g = 9 drops out: constraint curvature ignored
+    H = np.asarray(h(*args))
+    np.testing.assert_array_equal(H, 0.5 * 2 * Q)
+    xm, pm = ca.MX.sym("x", 2), ca.MX.sym("p")  # the MX form (the controller's NLP) expands to the same
+    hm = structure.gauss_newton_hess_lag(xm, pm, ca.mtimes([xm.T, Q, xm]) + pm * xm[0], ng=1)
+    np.testing.assert_array_equal(np.asarray(hm(*args)), H)
+
+
+def test_gauss_newton_sqp_reaches_the_exact_hessian_optimum_of_the_controllers_nlp():
+    """A different Hessian changes the path, not the KKT point: from 30 deg the first input of the
+    compact NLP with the Gauss-Newton Hessian equals the default's to within the SQP tolerance."""
+    import math
+
+    import numpy as np
+
+    from hybridbalance.controllers.nmpc import NMPCController
+    from hybridbalance.model import Parameters
+
+    P, x0 = Parameters(), np.array([0.0, math.radians(30.0), 0.0, 0.0])
+    exact = NMPCController(P, 80.0, 0.02)
+    gn = structure.compact_gauss_newton(P, 80.0, 0.02, max_iter=100)
+    u_exact, info_exact = exact.make_step(0.0, x0)
+    u_gn, info_gn = gn.make_step(0.0, x0)
+    assert not info_exact.fallback and not info_gn.fallback
+    assert info_gn.iterations > info_exact.iterations  # linear convergence: more, cheaper iterations
+    assert abs(u_gn - u_exact) < 1e-3 * abs(u_exact), (u_gn, u_exact)
 
 
 def _row(name, median, theta_diff, max_ms=5.0, failures=0, base=10.0, job=1.0):
