@@ -165,6 +165,53 @@ window.addEventListener("load", () => {
 </script>"""
 
 
+REPORT_CHECK = """<script>
+function hbLeaves(t) {
+  return [...document.querySelectorAll("span, td")].filter(e => e.children.length === 0 && e.textContent.trim() === t);
+}
+function hbWait(cond, then, n) {
+  if (cond()) then(); else if (n > 0) setTimeout(() => hbWait(cond, then, n - 1), 200);
+  else document.body.setAttribute("data-check", JSON.stringify("timeout"));
+}
+function hbPngs(rows, names, widths, done) {  // click each PNG's view button: its image must render
+  if (!names.length) return done(widths);
+  const row = rows.find(r => r.querySelector("td").textContent.trim() === names[0]);
+  row.querySelector("a[iconname='eye']").click();
+  setTimeout(() => {
+    const img = [...document.querySelectorAll("img")].find(i => i.src.startsWith("data:image/png"));
+    widths[names[0]] = img ? img.naturalWidth : 0;
+    hbPngs(rows, names.slice(1), widths, done);
+  }, 1000);
+}
+hbWait(() => hbLeaves("Forensic reproduction").length, () => {
+  hbLeaves("Forensic reproduction")[0].closest("a").click();
+  hbWait(() => document.querySelectorAll("tr td").length, () => {
+    const trs = [...document.querySelectorAll("tr")].filter(r => r.querySelector("td"));
+    const rows = trs.map(r => ({
+      name: r.querySelector("td").textContent.trim(), href: (r.querySelector("a[href^='data:']") || {}).href || ""}));
+    const pngs = rows.map(r => r.name).filter(n => n.endsWith(".png"));
+    hbPngs(trs, pngs, {}, widths => document.body.setAttribute("data-check", JSON.stringify({rows, widths})));
+  }, 50);
+}, 50);
+</script>"""
+
+
+def _chromium_check(page, virtual_time_ms: int = 0):
+    """Open ``page`` in headless Chromium; return (the JSON its probe script left in the body's
+    ``data-check`` attribute, the console lines)."""
+    import html as _html
+    import re
+
+    args = [_chromium(), "--headless", "--no-sandbox", "--disable-gpu", "--enable-logging=stderr", "--v=0"]
+    if virtual_time_ms:
+        args.append(f"--virtual-time-budget={virtual_time_ms}")
+    r = subprocess.run([*args, "--dump-dom", page.as_uri()], capture_output=True, text=True, timeout=120, check=False)
+    assert r.returncode == 0, r.stderr[-2000:]
+    m = re.search(r'data-check="([^"]*)"', r.stdout)
+    assert m, "the page never finished loading: " + r.stdout[:500]
+    return json.loads(_html.unescape(m.group(1))), [line for line in r.stderr.splitlines() if ":CONSOLE" in line]
+
+
 def _chromium() -> str:
     import shutil
 
@@ -178,43 +225,20 @@ def test_the_forensic_page_renders_every_figure_and_table_in_a_real_browser(fore
     assert "<script" not in page and "http" not in page  # self-contained, nothing to fetch
     probe = tmp_path / "probe.html"
     probe.write_text(page.replace("</body>", CHECK + "</body>"))
-    r = subprocess.run(
-        [
-            _chromium(),
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--enable-logging=stderr",
-            "--v=0",
-            "--dump-dom",
-            probe.as_uri(),
-        ],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        check=False,
-    )
-    assert r.returncode == 0, r.stderr[-2000:]
-    import html as _html
-    import re
-
-    m = re.search(r'data-check="([^"]*)"', r.stdout)
-    assert m, "the page never finished loading: " + r.stdout[:500]
-    check = json.loads(_html.unescape(m.group(1)))
+    check, console = _chromium_check(probe)
     assert check["imgs"] == [1, 1] and check["caps"] == [1, 1], check  # tornado and verdict matrix
     # hypotheses, verdict changes, certificate, every claim
     assert len(check["rows"]) == 4 and all(check["tcaps"]), check
     hyp = pd.read_csv(forensics / "results/forensics/hypotheses.csv", keep_default_na=False)
     bounds = pd.read_csv(forensics / "results/forensics/time_optimal_bounds.csv", keep_default_na=False)
     assert check["rows"][0] == len(hyp) and check["rows"][2] == len(bounds) and check["rows"][3] == 14, check
-    console = [line for line in r.stderr.splitlines() if ":CONSOLE" in line]
     assert not console, console
 
 
 def test_the_snakemake_report_of_the_forensic_target_embeds_every_forensic_item_with_its_caption(forensics, tmp_path):
     """``snakemake forensics --report``: every report item of forensics.smk (the two figures, the
     search's and the certificate's tables, forensics.md) embedded byte for byte, each with the
-    words of its caption file."""
+    words of its caption file; and in headless Chromium the report lists them all."""
     import base64
 
     out = tmp_path / "report.html"
@@ -228,3 +252,24 @@ def test_the_snakemake_report_of_the_forensic_target_embeds_every_forensic_item_
         assert head.endswith(";base64") and base64.b64decode(payload) == (forensics / rel).read_bytes(), rel
         want = rst_words((forensics / "workflow/report" / caption_file).read_text())
         assert len(want) >= 10 and html_words(results[rel]["caption"]) == want, (rel, caption_file)
+
+    # In a real browser: Snakemake's report app renders, its category "Forensic reproduction" lists
+    # exactly these items, each figure's PNG renders when its view button is clicked, each table's
+    # and the Markdown's view link carries the file's bytes (the PDFs are only listed: headless
+    # Chromium has no PDF viewer to check); no console message but the notice of the Tailwind
+    # script Snakemake's template embeds.
+    page = out.read_text()
+    k = page.rindex("</body>")  # the last one: the embedded results contain the word too
+    probe = tmp_path / "report_probe.html"
+    probe.write_text(page[:k] + REPORT_CHECK + page[k:])
+    check, console = _chromium_check(probe, virtual_time_ms=20000)
+    assert check != "timeout", "the report never rendered the forensic category"
+    listed = {row["name"]: row["href"] for row in check["rows"]}
+    assert set(listed) == set(items), sorted(set(listed) ^ set(items))
+    pngs = [rel for rel in items if rel.endswith(".png")]
+    assert len(pngs) == 2 and all(check["widths"][rel] > 0 for rel in pngs), check["widths"]  # rendered images
+    for rel, href in listed.items():
+        if rel.endswith((".csv", ".md")):  # a table or text: its view link carries the file
+            head, payload = href.split(",", 1)
+            assert head.startswith("data:") and base64.b64decode(payload) == (forensics / rel).read_bytes(), rel
+    assert not [c for c in console if "cdn.tailwindcss.com should not be used in production" not in c], console
