@@ -35,8 +35,10 @@ def test_gauss_newton_hess_lag_is_the_cost_hessian_alone():
 
 
 def test_gauss_newton_sqp_reaches_the_exact_hessian_optimum_of_the_controllers_nlp():
-    """A different Hessian changes the path, not the KKT point: from 30 deg the first input of the
-    compact NLP with the Gauss-Newton Hessian equals the default's to within the SQP tolerance."""
+    """A different Hessian changes the path, not the KKT point: from 10 deg (first input inside the
+    bound) the whole plan of the compact NLP with the Gauss-Newton Hessian equals the default's to
+    within the SQP tolerance, in more iterations (a hess_lag silently ignored would take as many).
+    Any positive definite Hessian has this optimum: its value is pinned by the toy test above."""
     import math
 
     import numpy as np
@@ -44,14 +46,17 @@ def test_gauss_newton_sqp_reaches_the_exact_hessian_optimum_of_the_controllers_n
     from hybridbalance.controllers.nmpc import NMPCController
     from hybridbalance.model import Parameters
 
-    P, x0 = Parameters(), np.array([0.0, math.radians(30.0), 0.0, 0.0])
+    P, x0 = Parameters(), np.array([0.0, math.radians(10.0), 0.0, 0.0])
     exact = NMPCController(P, 80.0, 0.02)
     gn = structure.compact_gauss_newton(P, 80.0, 0.02, max_iter=100)
     u_exact, info_exact = exact.make_step(0.0, x0)
     u_gn, info_gn = gn.make_step(0.0, x0)
     assert not info_exact.fallback and not info_gn.fallback
+    assert abs(u_exact) < 0.9 * 80.0, u_exact  # the bound is not what fixes the first input
     assert info_gn.iterations > info_exact.iterations  # linear convergence: more, cheaper iterations
-    assert abs(u_gn - u_exact) < 1e-3 * abs(u_exact), (u_gn, u_exact)
+    (x_e, u_e), (x_g, u_g) = exact.predicted_plan(), gn.predicted_plan()
+    np.testing.assert_allclose(x_g, x_e, atol=1e-6)
+    np.testing.assert_allclose(u_g, u_e, atol=1e-4)
 
 
 def _row(name, median, theta_diff, max_ms=5.0, failures=0, base=10.0, job=1.0):

@@ -34,11 +34,12 @@ def test_the_committed_families_load_and_each_level_changes_the_settings():
     "paths", [["config/test/config.yaml"], ["config/test/config.yaml", "config/test/forensics_small.yaml"]]
 )
 def test_the_test_configs_families_load_and_each_level_changes_the_settings(paths):
-    """The families files of the pipeline and SLURM tests of the search: a typo fails here, not
-    minutes into a pipeline run."""
+    """The families files of the pipeline and SLURM tests of the search, on the base config the
+    Snakefile merges them over (config/config.yaml first): a typo fails here, not minutes into a
+    pipeline run."""
     from hybridbalance.config import load_config
 
-    cfg = load_config([REPO / p for p in paths])
+    cfg = load_config([REPO / "config/config.yaml", *(REPO / p for p in paths)])
     fams = load_families(REPO / cfg["studies"]["forensics"]["families"], cfg)
     assert fams
     for f in fams:

@@ -179,7 +179,7 @@ function hbPngs(rows, names, widths, done) {  // click each PNG's view button: i
   row.querySelector("a[iconname='eye']").click();
   setTimeout(() => {
     const img = [...document.querySelectorAll("img")].find(i => i.src.startsWith("data:image/png"));
-    widths[names[0]] = img ? img.naturalWidth : 0;
+    widths[names[0]] = img ? [img.naturalWidth, img.src] : [0, ""];
     hbPngs(rows, names.slice(1), widths, done);
   }, 1000);
 }
@@ -267,7 +267,10 @@ def test_the_snakemake_report_of_the_forensic_target_embeds_every_forensic_item_
     listed = {row["name"]: row["href"] for row in check["rows"]}
     assert set(listed) == set(items), sorted(set(listed) ^ set(items))
     pngs = [rel for rel in items if rel.endswith(".png")]
-    assert len(pngs) == 2 and all(check["widths"][rel] > 0 for rel in pngs), check["widths"]  # rendered images
+    assert len(pngs) == 2, pngs
+    for rel in pngs:  # the image shown after its own view button is that figure, rendered
+        width, src = check["widths"][rel]
+        assert width > 0 and base64.b64decode(src.split(",", 1)[1]) == (forensics / rel).read_bytes(), rel
     for rel, href in listed.items():
         if rel.endswith((".csv", ".md")):  # a table or text: its view link carries the file
             head, payload = href.split(",", 1)

@@ -304,10 +304,8 @@ def _copy_repo(dest: Path) -> None:
 
 
 # One line per submission in the output of snakemake-executor-plugin-slurm 2.x (pinned in
-# environment.lock): "Job 1 has been submitted with SLURM jobid 7 (log: .../slurm_logs/rule_<rule>/..."
-# (a group job of the profile's `groups`: ".../slurm_logs/group_<group>/...").
+# environment.lock): "Job 1 has been submitted with SLURM jobid 7 (log: .../slurm_logs/rule_<rule>/...".
 SUBMITTED = re.compile(r"Job (\d+) has been submitted with SLURM jobid (\d+) \(log: \S*/slurm_logs/rule_(\w+)/")
-SUBMITTED_GROUP = re.compile(r"has been submitted with SLURM jobid (\d+) \(log: \S*/slurm_logs/group_(\w+)/")
 STEPS_DONE = re.compile(r"^(\d+) of (\d+) steps \(100%\) done$", re.MULTILINE)
 
 
@@ -441,8 +439,10 @@ def test_forensic_search_through_slurm_equals_local(request, tmp_path_factory):
 
     local, slurm = runs["local"][0], runs["slurm"][0]
     assert {"results/forensics/hypotheses.csv", "results/forensics/paper_fit.yaml"} <= produced["local"]
-    stage_two = [h for h in (local / "results/forensics/h").iterdir() if "+" in h.name]
-    assert stage_two, "no stage-two hypothesis: the checkpoint chose nothing"
+    # the checkpoint combined the two families that lower the distance and left out the one that
+    # raises it (config/test/families_small.yaml)
+    stage_two = sorted(h.name for h in (local / "results/forensics/h").iterdir() if "+" in h.name)
+    assert stage_two == ["large_angle_duration--6-s+settling_definition--first-entry"], stage_two
     assert produced["slurm"] == produced["local"], sorted(produced["slurm"] ^ produced["local"])
     for rel in sorted(produced["local"]):
         assert (slurm / rel).read_bytes() == (local / rel).read_bytes(), f"{rel} differs between SLURM and local"
@@ -451,5 +451,5 @@ def test_forensic_search_through_slurm_equals_local(request, tmp_path_factory):
     out, jobs = runs["slurm"][1], _total_steps(runs["local"][1])
     submitted = _submissions(out)
     assert _total_steps(out) == jobs and len({job for job, _, _ in submitted}) == jobs - 1, submitted
-    assert re.findall(r"^localrule (\w+):", out, re.MULTILINE) == ["forensics"]
+    assert re.findall(r"^local(?:rule|checkpoint) (\w+):", out, re.MULTILINE) == ["forensics"]
     assert {"forensic_one_factor", "forensic_search", "forensic_report"} <= {rule for _, _, rule in submitted}
