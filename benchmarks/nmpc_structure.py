@@ -253,6 +253,24 @@ class LiftedNMPC:
         )
 
 
+def _print_controller_row(name, theta0, ctrl, rec=None, ref=None) -> None:
+    """One JSON line from an ``NMPCController``'s statistics; with ``rec`` and ``ref``, its outcome
+    and largest pitch difference to the reference run."""
+    st = ctrl.statistics()
+    row = {
+        "config": name,
+        "theta0_deg": theta0,
+        "median_ms": st["solve_time_median_s"] * 1e3,
+        "max_ms": st["solve_time_max_s"] * 1e3,
+        "iterations": st["iterations_total"],
+        "failures": st["failures"],
+    }
+    if rec is not None:
+        n = min(len(rec.x), len(ref.x))
+        row.update(outcome=rec.outcome, max_theta_diff_rad=float(np.max(np.abs(rec.x[:n, 1] - ref.x[:n, 1]))))
+    print(json.dumps(row), flush=True)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--theta0", type=float, default=45.0, help="initial pitch (deg)")
@@ -263,38 +281,10 @@ def main(argv=None) -> int:
     x0 = [0.0, math.radians(a.theta0), 0.0, 0.0]
     ref_ctrl = NMPCController(P, u_max, dt)
     ref = simulate(ref_ctrl, ODEPlant(P), x0, a.duration, dt)
-    st = ref_ctrl.statistics()
-    print(
-        json.dumps(
-            {
-                "config": "compact_sqp_qrqp (controller default)",
-                "theta0_deg": a.theta0,
-                "median_ms": st["solve_time_median_s"] * 1e3,
-                "max_ms": st["solve_time_max_s"] * 1e3,
-                "iterations": st["iterations_total"],
-                "failures": st["failures"],
-            }
-        ),
-        flush=True,
-    )
+    _print_controller_row("compact_sqp_qrqp (controller default)", a.theta0, ref_ctrl)
     gn = compact_gauss_newton(P, u_max, dt, a.gn_max_iter)
-    rec = simulate(gn, ODEPlant(P), x0, a.duration, dt)
-    st = gn.statistics()
-    n = min(len(rec.x), len(ref.x))
-    print(
-        json.dumps(
-            {
-                "config": "compact_sqp_qrqp_gauss_newton",
-                "theta0_deg": a.theta0,
-                "median_ms": st["solve_time_median_s"] * 1e3,
-                "max_ms": st["solve_time_max_s"] * 1e3,
-                "iterations": st["iterations_total"],
-                "failures": st["failures"],
-                "outcome": rec.outcome,
-                "max_theta_diff_rad": float(np.max(np.abs(rec.x[:n, 1] - ref.x[:n, 1]))),
-            }
-        ),
-        flush=True,
+    _print_controller_row(
+        "compact_sqp_qrqp_gauss_newton", a.theta0, gn, simulate(gn, ODEPlant(P), x0, a.duration, dt), ref
     )
     for name, plugin, qpsol, hessian in (
         ("lifted_fatrop", "fatrop", None, "exact"),

@@ -330,6 +330,15 @@ def _snapshot(root: Path) -> dict[str, tuple[int, int]]:
     }
 
 
+def _produced(root: Path, base: dict[str, tuple[int, int]], suffixes) -> set[str]:
+    """Files under `root` (outside .snakemake/ and logs/) new or changed since `base`, by suffix."""
+    return {
+        rel
+        for rel, stamp in _snapshot(root).items()
+        if base.get(rel) != stamp and Path(rel).suffix in suffixes and Path(rel).parts[0] != "logs"
+    }
+
+
 @pytest.mark.slow
 @pytest.mark.slurm
 @pytest.mark.pipeline
@@ -366,14 +375,7 @@ def test_pipeline_through_slurm(request, tmp_path):
         _record_timing(f"pipeline_{mode}_s", time.monotonic() - t0)
         assert result.returncode == 0, _explain(result, workdir, slurm_cluster)
         outputs[mode] = result.stdout
-        after = _snapshot(workdir)
-        produced[mode] = {
-            rel
-            for rel, stamp in after.items()
-            if before.get(rel) != stamp
-            and Path(rel).suffix in PIPELINE_COMPARED_SUFFIXES
-            and Path(rel).parts[0] != "logs"
-        }
+        produced[mode] = _produced(workdir, before, PIPELINE_COMPARED_SUFFIXES)
 
     chunk_files = {PIPELINE_CHUNK_OUTPUT.format(k=k) for k in range(n_chunks)}
     assert chunk_files <= produced["local"], f"chunk files missing: {chunk_files - produced['local']}"
@@ -399,15 +401,6 @@ def test_pipeline_through_slurm(request, tmp_path):
 # byte-identical (figures are not compared: PDF/PNG metadata carry timestamps).
 FORENSIC_CONFIG: tuple[str, ...] = ("config/test/config.yaml", "config/test/forensics_small.yaml")
 FORENSIC_COMPARED_SUFFIXES: tuple[str, ...] = (".csv", ".json", ".txt", ".yaml", ".md")
-
-
-def _produced(root: Path, base: dict[str, tuple[int, int]], suffixes) -> set[str]:
-    """Files under `root` (outside .snakemake/ and logs/) new or changed since `base`, by suffix."""
-    return {
-        rel
-        for rel, stamp in _snapshot(root).items()
-        if base.get(rel) != stamp and Path(rel).suffix in suffixes and Path(rel).parts[0] != "logs"
-    }
 
 
 @pytest.mark.slow
