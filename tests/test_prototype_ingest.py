@@ -380,7 +380,7 @@ def _estimate_log(tmp_path, names, estimate, pitch=True):
         "pitch": ({"unit": "rad"}, theta),
         "gyro_raw": ({"unit": "rad/s"}, rate),
         "pitch_rate": ({"unit": "rad/s"}, rate - 0.03),  # another gyro, another bias
-        "accel_raw": ({"unit": "m/s^2"}, g * np.sin(theta + 0.02 * np.sin(40 * t))),
+        "accel_raw": ({"unit": "m/s^2"}, g * np.sin(theta + 0.02 * np.cos(40 * t))),  # off the pitch at t = 0
         "accel_z_raw": ({"unit": "m/s^2"}, g * np.cos(theta)),
         "accel_raw_direction": ({"unit": "rad"}, theta + 0.03 * np.sin(50 * t)),
     }
