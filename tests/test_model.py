@@ -12,11 +12,13 @@ from hybridbalance.model import (
     Parameters,
     accelerations,
     casadi_dynamics,
+    casadi_parametric_dynamics,
     centre_of_mass,
     dynamics,
     dynamics_vectorised,
     linearise,
     mass_matrix,
+    parameter_vector,
 )
 
 OPTIONS = [ModelOptions(False), ModelOptions(True)]
@@ -180,6 +182,22 @@ def test_vectorised_and_casadi_dynamics_equal_the_scalar_one(params, opt):
             refF = dynamics(X[i, j], U[i, j], params, force=25.0, options=opt)
             np.testing.assert_allclose(np.ravel(fF(X[i, j], U[i, j], 25.0)), refF, rtol=1e-12, atol=1e-12)
             np.testing.assert_allclose(dynamics_vectorised(X[i, j], U[i, j], params, 25.0, opt), refF, rtol=1e-12)
+
+
+@pytest.mark.parametrize("opt", OPTIONS)
+def test_parametric_casadi_dynamics_equal_the_scalar_one_for_every_parameter_set(opt):
+    """One function of the parameters: each field moves the output as the scalar model says,
+    including the derived m_p = m_b + m_h (Eq. 1), which the vector does not hold."""
+    f = casadi_parametric_dynamics(opt)
+    assert (f.name_in(), f.size1_in(2)) == (["x", "u", "theta"], len(parameter_vector(Parameters())))
+    rng = np.random.default_rng(9)
+    names = list(Parameters.__dataclass_fields__)
+    for _ in range(6):
+        p = Parameters(**{n: v * rng.uniform(0.5, 2.0) for n, v in Parameters().as_dict().items() if n in names})
+        x, u = rng.normal(scale=0.7, size=4), rng.normal(scale=30.0)
+        ref = dynamics(x, u, p, options=opt)
+        np.testing.assert_allclose(f(x, u, parameter_vector(p)).full().ravel(), ref, rtol=1e-13, atol=1e-13)
+        assert not np.allclose(ref, dynamics(x, u, Parameters(), options=opt))
 
 
 def test_parameters_scaled_and_as_dict(params):

@@ -110,7 +110,7 @@ def test_warm_start_shift_moves_every_stage_one_sample_forward():
     X, U = c.predicted_plan()
     pr = c.problem
     x_meas = np.array([0.01, 0.4, -0.2, 0.3])
-    w = np.asarray(pr.shift_w(c._w, x_meas)).ravel()
+    w = np.asarray(pr.shift_w(c._w, c.nlp_parameter(x_meas))).ravel()
     Xs = np.array([w[idx] for idx in pr.x_index])
     Us = w[pr.u_index]
     assert np.array_equal(Xs[0], x_meas)
@@ -374,7 +374,7 @@ def test_terminal_weight_adds_w_t_times_the_stage_cost_of_x_n():
     U = w[pr.u_index]
     Q, R = np.array(c.settings.Q), c.settings.R
     expected = sum(float(Q @ X[i] ** 2) + R * U[i] ** 2 for i in range(N)) + wT * float(Q @ X[N] ** 2)
-    assert float(fg(w, np.zeros(4))[0]) == pytest.approx(expected, rel=1e-12)
+    assert float(fg(w, c.nlp_parameter(np.zeros(4)))[0]) == pytest.approx(expected, rel=1e-12)
 
 
 def test_the_prediction_model_has_the_given_model_options():
@@ -507,7 +507,7 @@ def test_a_cold_start_solves_from_the_guess_with_zero_multipliers(guess):
     w0 = c._rollout_guess(x) if guess == "lqr_rollout" else np.zeros(pr.nw)
     lbx, ubx = np.full(pr.nw, -np.inf), np.full(pr.nw, np.inf)
     lbx[pr.u_index], ubx[pr.u_index] = -UMAX, UMAX
-    sol = pr.solver(x0=w0, p=x, lbx=lbx, ubx=ubx, lbg=0.0, ubg=0.0, lam_x0=0.0, lam_g0=0.0)
+    sol = pr.solver(x0=w0, p=c.nlp_parameter(x), lbx=lbx, ubx=ubx, lbg=0.0, ubg=0.0, lam_x0=0.0, lam_g0=0.0)
     assert info.iterations == pr.solver.stats()["iter_count"] == {"lqr_rollout": 4, "zeros": 5}[guess]
     assert np.array_equal(np.asarray(sol["x"]).ravel(), c._w.full().ravel())
     assert np.array_equal(np.asarray(sol["lam_g"]).ravel(), c._lam_g.full().ravel())

@@ -34,9 +34,9 @@ DT = 0.02
 UMAX = 80.0
 
 
-def _nmpc(horizon: int, **kw) -> NMPCController:
+def _nmpc(horizon: int, params: Parameters = P, dt: float = DT, u_max: float = UMAX, **kw) -> NMPCController:
     s = NMPCSettings(horizon=horizon, input_interpolation="zoh", tol=1e-10, max_iter=100, qp_max_iter=1000, **kw)
-    return NMPCController(P, UMAX, DT, s)
+    return NMPCController(params, u_max, dt, s)
 
 
 def _plan(c: NMPCController, x0) -> np.ndarray:
@@ -57,28 +57,28 @@ def test_eq38_weights_nodes_0_to_n_minus_1_and_no_terminal_state():
     U = w[pr.u_index]
     Q, R = np.array(c.settings.Q), c.settings.R
     expected = sum(float(Q @ X[i] ** 2) + R * U[i] ** 2 for i in range(N))
-    f = float(fg(w, np.zeros(4))[0])
+    f = float(fg(w, c.nlp_parameter(np.zeros(4)))[0])
     assert f == pytest.approx(expected, rel=1e-12)
     # x_N carries no weight, x_0 does; every u_0..u_{N-1} does
     for index, weighted in ((pr.x_index[N][1], False), (pr.x_index[0][1], True), (pr.u_index[N - 1], True)):
         w2 = w.copy()
         w2[index] += 1.0
-        changed = float(fg(w2, np.zeros(4))[0]) != pytest.approx(f, rel=1e-12)
+        changed = float(fg(w2, c.nlp_parameter(np.zeros(4)))[0]) != pytest.approx(f, rel=1e-12)
         assert changed == weighted, index
     # the weights follow the state order (y, theta, ydot, thetadot) of Eq. 39
     for k in range(4):
         w2 = w.copy()
         w2[pr.x_index[1][k]] += 1.0
-        delta = float(fg(w2, np.zeros(4))[0]) - f
+        delta = float(fg(w2, c.nlp_parameter(np.zeros(4)))[0]) - f
         assert delta == pytest.approx(Q[k] * ((X[1][k] + 1.0) ** 2 - X[1][k] ** 2), rel=1e-9)
 
 
-def _finite_horizon_lqr_plan(x0, N: int, Q, R) -> np.ndarray:
-    A, B = linearise(P)
+def _finite_horizon_lqr_plan(x0, N: int, Q, R, params: Parameters = P, dt: float = DT) -> np.ndarray:
+    A, B = linearise(params)
     n = A.shape[0]
     M = np.zeros((n + 1, n + 1))
     M[:n, :n], M[:n, n:] = A, B.reshape(n, 1)
-    E = expm(M * DT)
+    E = expm(M * dt)
     Ad, Bd = E[:n, :n], E[:n, n:]
     Qm, Rm = np.diag(Q), np.array([[R]])
     Pk = np.zeros((n, n))
@@ -97,14 +97,56 @@ def _finite_horizon_lqr_plan(x0, N: int, Q, R) -> np.ndarray:
     return np.array(U)
 
 
+# Another model, sample time, torque bound and weights: the NLP takes them as parameters, so this
+# controller runs the solver the default one built (checked below), and its plan must be this
+# problem's LQR plan, not the default's.
+OTHER = {"params": Parameters(m_h=90.0, L=0.5, J_w=0.05), "dt": 0.01, "u_max": 30.0}
+OTHER_WEIGHTS = {"Q": (50.0, 2000.0, 5.0, 100.0), "R": 0.5}
+
+
 @pytest.mark.parametrize("horizon", [10, 50])
-def test_small_angle_plan_equals_finite_horizon_discrete_lqr(horizon):
+@pytest.mark.parametrize("other", [False, True], ids=["default", "other-model"])
+def test_small_angle_plan_equals_finite_horizon_discrete_lqr(horizon, other):
     x0 = [0.0, math.radians(0.3), 0.0, 0.0]
-    c = _nmpc(horizon)
+    default = _nmpc(horizon)
+    c = _nmpc(horizon, **OTHER, **OTHER_WEIGHTS) if other else default
+    assert c.problem is default.problem  # one solver for both
     U = _plan(c, x0)
-    ref = _finite_horizon_lqr_plan(x0, horizon, c.settings.Q, c.settings.R)
-    assert np.max(np.abs(ref)) < 0.5 * UMAX  # the bound is inactive
+    ref = _finite_horizon_lqr_plan(x0, horizon, c.settings.Q, c.settings.R, c.params, c.sample_time)
+    assert np.max(np.abs(ref)) < 0.5 * c.u_max  # the bound is inactive
     assert np.max(np.abs(U - ref)) <= 1e-3 * np.max(np.abs(ref)), np.max(np.abs(U - ref)) / np.max(np.abs(ref))
+    if other:  # and the other problem's plan is not the default's
+        U_default = _finite_horizon_lqr_plan(x0, horizon, default.settings.Q, default.settings.R)
+        assert np.max(np.abs(U - U_default)) > 0.1 * np.max(np.abs(ref))
+
+
+def test_the_solver_is_shared_by_structure_and_rebuilt_for_another_horizon_or_model_form():
+    from dataclasses import replace
+
+    from hybridbalance.model import ModelOptions
+
+    base = _nmpc(10)
+    assert _nmpc(10, **OTHER, **OTHER_WEIGHTS).problem is base.problem
+    assert _nmpc(10, terminal_weight=2.0).problem is _nmpc(10, terminal_weight=5.0).problem
+    rebuilt = [
+        _nmpc(11),
+        _nmpc(10, terminal_weight=1.0),  # a terminal term exists: another cost
+        _nmpc(10, midpoint="as_printed"),
+        NMPCController(P, UMAX, DT, replace(base.settings, qpsol="osqp")),
+        NMPCController(P, UMAX, DT, base.settings, ModelOptions(body_reaction_torque=True)),
+    ]
+    assert all(c.problem is not base.problem for c in rebuilt)
+    assert len({id(c.problem) for c in rebuilt}) == len(rebuilt)
+
+
+def test_each_controller_sharing_a_solver_keeps_its_own_torque_bound():
+    """From 30 deg the 10-sample plan peaks at 36 N m under an 80 N m bound, and at exactly 20 N m
+    under a 20 N m bound (Eq. 40)."""
+    x0 = [0.0, math.radians(30.0), 0.0, 0.0]
+    wide, narrow = _nmpc(10), _nmpc(10, u_max=20.0)
+    assert wide.problem is narrow.problem
+    assert np.max(np.abs(_plan(wide, x0))) > 30.0
+    assert np.max(np.abs(_plan(narrow, x0))) == pytest.approx(20.0, abs=1e-8)
 
 
 def test_a_cost_shifted_by_one_node_would_fail_the_lqr_comparison():

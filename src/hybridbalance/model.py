@@ -45,6 +45,8 @@ __all__ = [
     "dynamics",
     "dynamics_vectorised",
     "casadi_dynamics",
+    "casadi_parametric_dynamics",
+    "parameter_vector",
     "linearise",
     "centre_of_mass",
     "STATE_NAMES",
@@ -206,6 +208,40 @@ def casadi_dynamics(p: Parameters, options: ModelOptions = ModelOptions(), with_
     if with_force:
         return ca.Function("f", [x, u, F], [xdot], ["x", "u", "F"], ["xdot"])
     return ca.Function("f", [x, u], [xdot], ["x", "u"], ["xdot"])
+
+
+def parameter_vector(p: Parameters) -> list[float]:
+    """The fields of ``p`` in declaration order: the third argument of
+    :func:`casadi_parametric_dynamics`."""
+    return [float(getattr(p, f.name)) for f in fields(Parameters)]
+
+
+class _SymbolicParameters:
+    """Parameters whose fields are CasADi symbols; ``m_p`` is :class:`Parameters`' own property
+    (Eq. 1), evaluated on the symbols, not a second copy of the formula."""
+
+    m_p = Parameters.m_p
+
+    def __init__(self, values: dict):
+        self.__dict__.update(values)
+
+
+def casadi_parametric_dynamics(options: ModelOptions = ModelOptions()):
+    """CasADi ``Function`` ``f(x, u, theta) -> xdot`` with the model parameters as its third
+    input (``theta`` = :func:`parameter_vector`), built from the same :func:`accelerations`.
+
+    What :func:`casadi_dynamics` gives for one :class:`Parameters`, for all of them at once: the
+    NMPC's NLP takes ``theta`` as a parameter, so one solver serves every mass, length and wheel
+    of a study (its structure depends on ``options`` only)."""
+    import casadi as ca
+
+    names = [f.name for f in fields(Parameters)]
+    x = ca.SX.sym("x", 4)
+    u = ca.SX.sym("u")
+    theta = ca.SX.sym("theta", len(names))
+    p = _SymbolicParameters({n: theta[i] for i, n in enumerate(names)})
+    yddot, thetaddot = accelerations(x[1], x[3], u, 0.0, p, options, ca.sin, ca.cos)
+    return ca.Function("f", [x, u, theta], [ca.vertcat(x[2], x[3], yddot, thetaddot)], ["x", "u", "theta"], ["xdot"])
 
 
 def linearise(p: Parameters, options: ModelOptions = ModelOptions()) -> tuple[np.ndarray, np.ndarray]:

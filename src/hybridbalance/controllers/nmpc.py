@@ -11,7 +11,7 @@ subject to ``x_0 = x(t_k)`` (measured state), the Hermite-Simpson defect
 ``hermite_simpson_residual(f, x_i, u_i, u_{i+1}, x_{i+1}, dt) = 0`` for
 ``i = 0..N_p-1`` (Eq. 46 with the corrected midpoint sign, erratum E2, and
 ``u_m = (u_i + u_{i+1})/2``), and ``|u_i| <= u_max`` (Eq. 40). Only ``u_0`` is
-applied (receding horizon). ``f`` is :func:`hybridbalance.model.casadi_dynamics`,
+applied (receding horizon). ``f`` is :func:`hybridbalance.model.casadi_parametric_dynamics`,
 the same dynamics the plant integrates.
 
 Choices the paper leaves open (all in :class:`NMPCSettings`):
@@ -55,6 +55,7 @@ import os
 import tempfile
 import time
 from collections.abc import Mapping
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -62,8 +63,8 @@ import numpy as np
 from hybridbalance.controllers.base import StepInfo, saturate
 from hybridbalance.controllers.lqr import lqr_gain
 from hybridbalance.discretisation import hermite_simpson_residual, rk4_step
-from hybridbalance.model import ModelOptions, Parameters, casadi_dynamics, dynamics
-from hybridbalance.settings import FALLBACKS, SOLVERS, NMPCSettings, Settings
+from hybridbalance.model import ModelOptions, Parameters, casadi_parametric_dynamics, dynamics, parameter_vector
+from hybridbalance.settings import FALLBACKS, SOLVERS, LQRSettings, NMPCSettings, Settings
 
 __all__ = ["NMPCSettings", "NMPCController", "build", "SOLVERS", "FALLBACKS"]
 
@@ -71,11 +72,17 @@ _IPOPT_OK = {"Solve_Succeeded", "Solved_To_Acceptable_Level"}
 
 
 class _Transcription:
-    """The NLP of Eqs. 38-40 (problem) and its solver object, built once per problem.
+    """The NLP of Eqs. 38-40 and its solver object, built once per structure.
 
     Decision vector, stage-wise: ``w = [x_0, u_0, x_1, u_1, ..., x_{N-1}, u_{N-1}, x_N]``
-    (the ``N_p`` inputs of Eqs. 38 and 40); constraints ``g = [x_0 - p, d_0, ..., d_{N-1}]``
-    with ``d_i`` the Hermite-Simpson defects and ``p`` the measured state.
+    (the ``N_p`` inputs of Eqs. 38 and 40); constraints ``g = [x_0 - x_meas, d_0, ..., d_{N-1}]``
+    with ``d_i`` the Hermite-Simpson defects and ``x_meas`` the measured state.
+
+    Parametric: the NLP's parameter is ``p = [x_meas (4), theta (8, model.parameter_vector),
+    dt, Q (4), R, w_T]`` and the torque bound of Eq. 40 is the bound vector of every call, so one
+    solver serves every mass, length, sample time, weight and torque bound. What stays fixed (the
+    structure, :func:`structure_key`): the horizon, the interpolation and midpoint form, whether a
+    terminal term exists, the model options and the solver with its options.
 
     Horizon closure ('linear' interpolation): the last interval needs the input at its
     end, ``u_N``, which Eq. 38 neither weights nor Eq. 40 lists. It is held,
@@ -89,17 +96,19 @@ class _Transcription:
     intervals that meet there.
     """
 
-    def __init__(self, params: Parameters, u_max: float, dt: float, s: NMPCSettings, options: ModelOptions):
+    def __init__(self, s: NMPCSettings, options: ModelOptions):
         import casadi as ca
 
         self.N = N = int(s.horizon)
         self.linear = s.input_interpolation == "linear"
-        f = casadi_dynamics(params, options)
+        f_theta = casadi_parametric_dynamics(options)
         # MX symbols calling the SX dynamics: what a user of Opti/nlpsol typically writes;
         # ``expand`` then decides whether the graph is flattened to SX.
         X = [ca.MX.sym(f"x{i}", 4) for i in range(N + 1)]
         U = [ca.MX.sym(f"u{i}") for i in range(N)]
-        P = ca.MX.sym("p", 4)
+        P = ca.MX.sym("p", PARAMETER_SIZE)
+        x_meas, theta = P[0:4], P[4:12]
+        dt, Qd, R, wT = P[12], P[13:17], P[17], P[18]
         w, self.x_index, self.u_index = [], [], []
         pos = 0
         for i in range(N + 1):
@@ -111,17 +120,16 @@ class _Transcription:
                 self.u_index.append(pos)
                 pos += 1
         self.nw = pos
-        Qd = ca.DM(list(s.Q))
         J = 0
         for i in range(N):
-            J = J + ca.dot(Qd * X[i], X[i]) + s.R * U[i] ** 2
+            J = J + ca.dot(Qd * X[i], X[i]) + R * U[i] ** 2
         if s.terminal_weight > 0:
-            J = J + s.terminal_weight * ca.dot(Qd * X[N], X[N])
-        fx = lambda x, u: f(x, u)  # noqa: E731
-        g = [X[0] - P]
+            J = J + wT * ca.dot(Qd * X[N], X[N])
+        fx = lambda x, u: f_theta(x, u, theta)  # noqa: E731
+        g = [X[0] - x_meas]
         if self.linear:
             Un = U + [U[N - 1]]  # node inputs with the held closure u_N = u_{N-1}
-            F = [f(X[i], Un[i]) for i in range(N + 1)]
+            F = [fx(X[i], Un[i]) for i in range(N + 1)]
             for i in range(N):
                 g.append(
                     hermite_simpson_residual(
@@ -133,19 +141,12 @@ class _Transcription:
                 g.append(hermite_simpson_residual(fx, X[i], U[i], U[i], X[i + 1], dt, midpoint=s.midpoint))
         self.ng = 4 * (N + 1)
         nlp = {"x": ca.vertcat(*w), "p": P, "f": J, "g": ca.vertcat(*g)}
-        lbw = -np.inf * np.ones(self.nw)
-        ubw = np.inf * np.ones(self.nw)
-        lbw[self.u_index] = -u_max
-        ubw[self.u_index] = u_max
         plugin, opts = self._plugin_and_options(s)
         # The JIT build writes its C source into the working directory and removes only the
         # copy in jit_options' directory (CasADi 3.8): building from inside that directory makes
         # them one file, removed with the solver, and leaves nothing in the checkout.
         with contextlib.chdir(opts["jit_options"]["directory"]) if s.jit else contextlib.nullcontext():
             self.solver = ca.nlpsol("nmpc", plugin, nlp, opts)
-        # positional call (Function.call with a list) with the constant bounds converted
-        # once: the keyword call converts every array on every solve (measured ~0.15 ms)
-        self.bounds_dm = [ca.DM(lbw), ca.DM(ubw), ca.DM.zeros(self.ng), ca.DM.zeros(self.ng)]
         self.DM = ca.DM  # the controller converts each measured state once, with this
         names_in, names_out = self.solver.name_in(), self.solver.name_out()
         assert names_in[:8] == ["x0", "p", "lbx", "ubx", "lbg", "ubg", "lam_x0", "lam_g0"], names_in
@@ -157,7 +158,7 @@ class _Transcription:
         """Warm-start shifts as CasADi functions acting on the solver's own DM outputs.
 
         ``shift_w(w, p)`` moves every stage one sample forward (the last stage repeated)
-        and puts the measured state ``p`` into ``x_0``; ``shift_lam_x``/``shift_lam_g``
+        and puts the measured state ``p[0:4]`` into ``x_0``; ``shift_lam_x``/``shift_lam_g``
         move the multipliers alike (``g = [x_0 - p, d_0, ..]``: the initial-state block keeps
         its place). Keeping plan and multipliers as DMs between solves avoids six
         NumPy<->DM conversions of the whole vector per sample (~30 us each, measured).
@@ -175,18 +176,30 @@ class _Transcription:
             ca.MX.sym("w", self.nw),
             ca.MX.sym("lam_x", self.nw),
             ca.MX.sym("lam_g", self.ng),
-            ca.MX.sym("p", 4),
+            ca.MX.sym("p", PARAMETER_SIZE),
         )
         assert self.x_index[0] == [0, 1, 2, 3]
-        self.shift_w = ca.Function("shift_w", [w, p], [ca.vertcat(p, w[perm_w.tolist()][4:])])
+        self.shift_w = ca.Function("shift_w", [w, p], [ca.vertcat(p[0:4], w[perm_w.tolist()][4:])])
         self.shift_lam_x = ca.Function("shift_lam_x", [lx], [lx[perm_w.tolist()]])
         self.shift_lam_g = ca.Function("shift_lam_g", [lg], [lg[perm_g.tolist()]])
 
-    def call(self, x0, p, lam_x0, lam_g0):
-        """Solve from ``x0`` (multipliers ``lam_x0``, ``lam_g0``) for the measured state ``p``.
+    def bounds(self, u_max: float) -> list:
+        """``[lbx, ubx, lbg, ubg]`` as DMs: Eq. 40's ``|u_i| <= u_max``, free states, zero defects.
+
+        Converted once per controller and passed positionally (Function.call with a list): the
+        keyword call converts every array on every solve (measured ~0.15 ms)."""
+        lbw = -np.inf * np.ones(self.nw)
+        ubw = np.inf * np.ones(self.nw)
+        lbw[self.u_index] = -u_max
+        ubw[self.u_index] = u_max
+        return [self.DM(lbw), self.DM(ubw), self.DM.zeros(self.ng), self.DM.zeros(self.ng)]
+
+    def call(self, x0, p, bounds, lam_x0, lam_g0):
+        """Solve from ``x0`` (multipliers ``lam_x0``, ``lam_g0``) for the parameter ``p``
+        (:func:`nlp_parameter`) within ``bounds`` (:meth:`bounds`).
 
         Returns CasADi's output list."""
-        lbx, ubx, lbg, ubg = self.bounds_dm
+        lbx, ubx, lbg, ubg = bounds
         return self.solver.call([x0, p, lbx, ubx, lbg, ubg, lam_x0, lam_g0])
 
     def _plugin_and_options(self, s: NMPCSettings):
@@ -273,14 +286,47 @@ def _merge(a: dict, b: Mapping) -> dict:
     return out
 
 
-_CACHE: dict[tuple, _Transcription] = {}
+PARAMETER_SIZE = 19
+"""Length of the NLP parameter ``[x_meas (4), theta (8), dt, Q (4), R, w_T]``."""
 
 
-def _transcription(params, u_max, dt, settings, options) -> _Transcription:
-    """Build (or reuse) the solver; JIT compilation makes rebuilding per run costly."""
-    key = (params, float(u_max), float(dt), repr(settings), options)
+def nlp_parameter(x, params: Parameters, dt: float, s: NMPCSettings) -> np.ndarray:
+    """The NLP parameter for the measured state ``x``: see :class:`_Transcription`."""
+    out = np.concatenate(
+        [np.asarray(x, float).reshape(4), parameter_vector(params), [dt], s.Q, [s.R, s.terminal_weight]]
+    )
+    assert out.size == PARAMETER_SIZE, out.size
+    return out
+
+
+def structure_key(settings: NMPCSettings, options: ModelOptions) -> str:
+    """What the NLP's solver object depends on: the settings with the values that are NLP
+    parameters (weights, terminal weight but not whether it is there) and those the solver
+    object never sees (fallback, warm start, guess) set to fixed values, and the model options.
+    A changed horizon or solver builds another solver; a changed mass, sample time, weight or
+    torque bound does not."""
+    fixed = replace(
+        settings,
+        Q=(1.0, 1.0, 1.0, 1.0),
+        R=1.0,
+        terminal_weight=1.0 if settings.terminal_weight > 0 else 0.0,
+        fallback="lqr",
+        fallback_lqr=LQRSettings(),
+        warm_start=settings.warm_start and settings.warm_start_dual,  # IPOPT's warm-start options
+        warm_start_dual=settings.warm_start and settings.warm_start_dual,
+        initial_guess="zeros",
+    )
+    return repr((fixed, options))
+
+
+_CACHE: dict[str, _Transcription] = {}
+
+
+def _transcription(settings: NMPCSettings, options: ModelOptions) -> _Transcription:
+    """Build (or reuse) the solver of this structure (a build costs ~0.3 s; JIT 15-20 s)."""
+    key = structure_key(settings, options)
     if key not in _CACHE:
-        _CACHE[key] = _Transcription(params, u_max, dt, settings, options)
+        _CACHE[key] = _Transcription(settings, options)
     return _CACHE[key]
 
 
@@ -322,7 +368,9 @@ class NMPCController:
         self.sample_time = float(sample_time)
         self.settings = settings or NMPCSettings()
         self.options = options
-        self.problem = _transcription(params, self.u_max, self.sample_time, self.settings, options)
+        self.problem = _transcription(self.settings, options)
+        self.bounds = self.problem.bounds(self.u_max)
+        self._p = nlp_parameter(np.zeros(4), params, self.sample_time, self.settings)
         self.K = lqr_gain(params, self.settings.fallback_lqr, options)
         self._f_np = lambda x, u: dynamics(x, u, params, 0.0, options)  # noqa: E731
         self.reset()
@@ -348,6 +396,10 @@ class NMPCController:
             "iterations_total": 0,
         }
         self._statuses: dict[str, int] = {}
+
+    def nlp_parameter(self, x) -> np.ndarray:
+        """The NLP parameter of this controller for the measured state ``x``."""
+        return nlp_parameter(x, self.params, self.sample_time, self.settings)
 
     def lqr_law(self, x) -> float:
         """Saturated LQR fallback ``sat(-K x)``."""
@@ -380,7 +432,8 @@ class NMPCController:
         pr = self.problem
         s = self.settings
         x = np.asarray(x, float).reshape(4)
-        x_dm = pr.DM(x)  # converted once, used by the shift and the solve
+        self._p[0:4] = x
+        x_dm = pr.DM(self._p)  # the NLP parameter, converted once, used by the shift and the solve
         fresh = self._is_fresh(t) and self._w is not None
         lam_x0 = lam_g0 = 0.0
         if fresh and s.warm_start:
@@ -398,7 +451,7 @@ class NMPCController:
         status, iters, ok = "exception", 0, False
         self._counts["solve_count"] += 1
         try:
-            sol = pr.call(w0, x_dm, lam_x0, lam_g0)
+            sol = pr.call(w0, x_dm, self.bounds, lam_x0, lam_g0)
             st = pr.solver.stats()
             status = str(st.get("return_status", "unknown"))
             iters = int(st.get("iter_count", 0))
