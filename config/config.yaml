@@ -63,6 +63,7 @@ nmpc:                # NMPCSettings, Sect. 3.3, Eqs. 38-40
   qpsol: qrqp
   expand: true
   jit: false
+  compile: true                 # the workflow compiles each NMPC structure once (rule nmpc_solver); false: saves it uncompiled
   warm_start: true
   warm_start_dual: true
   initial_guess: lqr_rollout

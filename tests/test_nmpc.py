@@ -416,6 +416,7 @@ def test_statistics_summarise_the_steps_solve_times():
         "exceptions": 0,
         "iterations_total": sum(i.iterations for i in infos),
         "solver": "sqpmethod",
+        "solver_source": "built",
         "horizon": 6,
         "solve_time_median_s": float(np.median(times)),
         "solve_time_p99_s": float(np.percentile(times, 99)),

@@ -6,6 +6,7 @@ whatever the user last ran, and a dry run there would report on that instead of 
 
 from __future__ import annotations
 
+import json
 import re
 import subprocess
 from pathlib import Path
@@ -103,6 +104,49 @@ def test_every_artifact_exists_and_tables_have_no_nan(test_run):
     ):
         for ext in ("pdf", "png"):
             assert (test_run / "paper_figures" / f"{slug}.{ext}").stat().st_size > 1000, slug
+
+
+@pytest.mark.slow
+def test_every_nmpc_run_loaded_the_saved_solver_of_its_structure(test_run, tmp_path):
+    """The nmpc_solver rule saved one solver per structure (the test config's nmpc.compile is false:
+    uncompiled), and every run of the NMPC or the hybrid says it loaded one of them. A changed
+    horizon is another structure (a new nmpc_solver job); a changed mass, sample time or bound is not."""
+    solvers = sorted((test_run / "results/solvers").glob("nmpc_*.casadi"))
+    assert len(solvers) == 2, solvers  # the plant's model and its reaction-torque variant
+    for path in solvers:
+        meta = json.loads(Path(f"{path}.json").read_text())
+        assert (meta["compiled"], meta["reason"]) == (
+            False,
+            "compile: false",
+        ) and path.name == f"nmpc_{meta['digest']}.casadi"
+    names = {f"uncompiled file {p.name}" for p in solvers}
+    seen = {}
+    for run in sorted((test_run / "results").glob("**/*.json")):
+        data = json.loads(run.read_text())
+        stats = data.get("statistics") if isinstance(data, dict) else None
+        if not isinstance(stats, dict):
+            continue
+        for key in ("controller_solver_source", "controller_nmpc_solver_source"):
+            if key in stats:
+                seen[run.relative_to(test_run).as_posix()] = stats[key]
+    assert len(seen) >= 20 and {
+        "results/runs/initial_angle",
+        "results/runs/reaction_torque",
+        "results/runs/threshold",
+    } <= {k.rsplit("/", 1)[0] for k in seen}, sorted(seen)
+    assert {k: v for k, v in seen.items() if v not in names} == {}
+    assert {v for k, v in seen.items() if "/reaction_torque/" in k} != {
+        v for k, v in seen.items() if "/threshold/" in k
+    }
+
+    def planned(override):
+        cfg = tmp_path / "override.yaml"
+        cfg.write_text(yaml.safe_dump(override))
+        return _text(snakemake(["-n", "-c2", "--configfile", TEST_CONFIG, str(cfg)], cwd=test_run))
+
+    assert "nmpc_solver" in planned({"nmpc": {"horizon": 40}})
+    moved = planned({"parameters": {"m_h": 50.0}, "simulation": {"sample_time": 0.01, "u_max": 70.0}})
+    assert "initial_angle_run" in moved and "nmpc_solver" not in moved
 
 
 @pytest.mark.slow

@@ -276,6 +276,13 @@ class NMPCSettings:
     jit: bool = False
     """Just-in-time compile the NLP functions to C with the system compiler. Off: the build per
     process costs more than it saves over the few hundred solves of a pipeline job (README)."""
+    compile: bool = True
+    """Whether the workflow's rule ``nmpc_solver`` compiles the solver it saves for the jobs (JIT
+    to C, -O1, the binary embedded in the file; the jobs load it instead of building the NLP).
+    Measured on the default NLP: about 30 s to compile once per structure, then 1.2 ms per solve
+    against 2.7 ms uncompiled, the same closed loop to the bit (README, performance). Without a C
+    compiler, or false, the rule saves the uncompiled solver (0.13 s to load against 0.26 s to
+    build). Runs outside the workflow (CLI, tests) build in process unless given a saved file."""
     warm_start: bool = True
     """Initialise each solve with the plan of the previous one shifted by one sample."""
     warm_start_dual: bool = True

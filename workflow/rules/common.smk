@@ -241,6 +241,47 @@ def reaction_torque_runs(which, ext):
     return [f"results/runs/reaction_torque/{c}_{fmt_num(a)}deg.{ext}" for c, a in cases]
 
 
+# The NMPC solvers the jobs load (the nmpc_solver rule, solvers.smk): one file per NLP structure, named by its
+# digest. The structures are those of the config's run configurations, known when the workflow is
+# parsed (so that a SLURM job step, which parses it again for one job, knows them too): the plant's
+# model and its reaction-torque variant (reaction_torque_config). A job whose structure is not
+# among them builds its solver itself, and its run file says so (controller_solver_source).
+def _nmpc_structure(cfg):
+    from hybridbalance.config import as_settings
+    from hybridbalance.controllers.nmpc import structure_digest
+
+    s = as_settings(cfg)
+    _, options = s.controller_model.apply(s.parameters, s.model)
+    return structure_digest(s.nmpc, options), {
+        "nmpc": cfg.get("nmpc", {}),
+        "body_reaction_torque": options.body_reaction_torque,
+    }
+
+
+NMPC_STRUCTURES = dict(
+    _nmpc_structure(c) for c in (run_config("nmpc"), reaction_torque_config("nmpc"))
+)
+
+
+def nmpc_solver(cfg_of):
+    """Input function: the saved solver of the NMPC structure a job's config runs (``cfg_of``: the
+    job's config or a function of its wildcards giving it), or none when the config has no NMPC
+    or its structure is not one of NMPC_STRUCTURES."""
+
+    def solver(wildcards):
+        cfg = cfg_of(wildcards) if callable(cfg_of) else cfg_of
+        if "nmpc" not in cfg:
+            return []
+        digest, _ = _nmpc_structure(cfg)
+        return (
+            [f"results/solvers/nmpc_{digest}.casadi"]
+            if digest in NMPC_STRUCTURES
+            else []
+        )
+
+    return solver
+
+
 def disturbance_run_config(kind, cfg=None):
     # The force is the wildcard; the list of magnitudes and the pulse table's recovery band
     # are not read by a run (so adding a magnitude runs only that case).

@@ -7,6 +7,7 @@ rule initial_angle_run:
         code=lambda w: code(
             "initial_angle_run", controllers=[w.controller], plants=["ode"]
         ),
+        solver=nmpc_solver(lambda w: run_config(w.controller)),
     output:
         trajectory="results/runs/initial_angle/{controller}_{angle}deg.csv",
         meta="results/runs/initial_angle/{controller}_{angle}deg.json",
@@ -93,6 +94,7 @@ rule reaction_torque_run:
         code=lambda w: code(
             "initial_angle_run", controllers=[w.controller], plants=["ode"]
         ),
+        solver=nmpc_solver(lambda w: reaction_torque_config(w.controller)),
     output:
         trajectory="results/runs/reaction_torque/{controller}_{angle}deg.csv",
         meta="results/runs/reaction_torque/{controller}_{angle}deg.json",

@@ -4,6 +4,7 @@
 rule disturbance_run:
     input:
         code=code("disturbance_run", controllers=["hybrid"], plants=["ode"]),
+        solver=nmpc_solver(lambda w: disturbance_run_config(w.kind)),
     output:
         trajectory="results/runs/{kind}/{force}N.csv",
         meta="results/runs/{kind}/{force}N.json",

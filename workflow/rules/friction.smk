@@ -9,6 +9,7 @@ rule friction_run:
             controllers=[STUDIES["friction"]["controller"]],
             plants=["contact"],
         ),
+        solver=nmpc_solver(friction_run_config()),
     output:
         trajectory="results/runs/friction/mu{mu}.csv",
         meta="results/runs/friction/mu{mu}.json",

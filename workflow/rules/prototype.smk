@@ -11,6 +11,7 @@ rule prototype_twin:
             controllers=[config["prototype_twin"]["controller"]],
             plants=[],
         ),
+        solver=nmpc_solver(subconfig("lqr", "nmpc", "hybrid", "prototype_twin")),
     output:
         log="results/prototype/twin/twin_{tilt}deg.log",
         truth="results/prototype/twin/twin_{tilt}deg.truth.csv",

@@ -11,6 +11,11 @@ rule robustness_recoverable_job:
             controllers=[w.controller],
             plants=[STUDIES["recoverable"]["plant"]],
         ),
+        solver=nmpc_solver(
+            lambda w: run_config(
+                w.controller, *RECOVERABLE_KEYS, drop=["simulation.u_max"]
+            )
+        ),
     output:
         row="results/robustness/recoverable/{controller}_umax{u_max}Nm.json",
     log:
@@ -103,6 +108,7 @@ rule robustness_montecarlo_chunk:
         code=code(
             "robustness_montecarlo_chunk", plants=[STUDIES["montecarlo"]["plant"]]
         ),
+        solver=nmpc_solver(subconfig(*MONTECARLO_RUN_SECTIONS)),
     output:
         chunk="results/robustness/montecarlo/chunk{chunk}.csv",
     log:

@@ -5,6 +5,7 @@
 rule threshold_run:
     input:
         code=code("threshold_run", controllers=["hybrid"], plants=["ode"]),
+        solver=nmpc_solver(threshold_run_config),
     output:
         trajectory="results/runs/threshold/m{mass}_L{length}_sw{theta_sw}.csv",
         meta="results/runs/threshold/m{mass}_L{length}_sw{theta_sw}.json",

@@ -6,6 +6,13 @@
 rule timing_trial:
     input:
         code=lambda w: code("timing_trial", controllers=[w.controller], plants=["ode"]),
+        solver=nmpc_solver(
+            lambda w: run_config(
+                w.controller,
+                "studies.timing.initial_angle_deg",
+                "studies.timing.duration",
+            )
+        ),
     output:
         trajectory="results/timing/{controller}_trial{trial}.csv",
         meta="results/timing/{controller}_trial{trial}.json",

@@ -62,6 +62,7 @@ import numpy as np
 
 from hybridbalance.controllers.base import StepInfo, saturate
 from hybridbalance.controllers.lqr import lqr_gain
+from hybridbalance.controllers.solver_files import registered
 from hybridbalance.discretisation import hermite_simpson_residual, rk4_step
 from hybridbalance.model import ModelOptions, Parameters, casadi_parametric_dynamics, dynamics, parameter_vector
 from hybridbalance.settings import FALLBACKS, SOLVERS, LQRSettings, NMPCSettings, Settings
@@ -96,11 +97,32 @@ class _Transcription:
     intervals that meet there.
     """
 
-    def __init__(self, s: NMPCSettings, options: ModelOptions):
+    def __init__(self, s: NMPCSettings, options: ModelOptions, solver=None, source: str = "built"):
+        """``solver``: an nlpsol Function of this structure (:func:`load_solver`) instead of a
+        build; ``source`` says where the solver came from ('built', or 'compiled file'/
+        'uncompiled file' and the file's name)."""
         import casadi as ca
 
         self.N = N = int(s.horizon)
         self.linear = s.input_interpolation == "linear"
+        self.x_index = [list(range(5 * i, 5 * i + 4)) for i in range(N + 1)]
+        self.u_index = [5 * i + 4 for i in range(N)]
+        self.nw = 5 * N + 4
+        self.ng = 4 * (N + 1)
+        self.solver = self._build_solver(s, options) if solver is None else solver
+        self.source = source
+        self.DM = ca.DM  # the controller converts each measured state once, with this
+        names_in, names_out = self.solver.name_in(), self.solver.name_out()
+        assert names_in[:8] == ["x0", "p", "lbx", "ubx", "lbg", "ubg", "lam_x0", "lam_g0"], names_in
+        assert (self.solver.size1_in(0), self.solver.size1_in(1)) == (self.nw, PARAMETER_SIZE), source
+        self.out_x, self.out_lam_x, self.out_lam_g = (names_out.index(n) for n in ("x", "lam_x", "lam_g"))
+
+        self._build_shifts()
+
+    def _build_solver(self, s: NMPCSettings, options: ModelOptions):
+        import casadi as ca
+
+        N = self.N
         f_theta = casadi_parametric_dynamics(options)
         # MX symbols calling the SX dynamics: what a user of Opti/nlpsol typically writes;
         # ``expand`` then decides whether the graph is flattened to SX.
@@ -109,17 +131,8 @@ class _Transcription:
         P = ca.MX.sym("p", PARAMETER_SIZE)
         x_meas, theta = P[0:4], P[4:12]
         dt, Qd, R, wT = P[12], P[13:17], P[17], P[18]
-        w, self.x_index, self.u_index = [], [], []
-        pos = 0
-        for i in range(N + 1):
-            w.append(X[i])
-            self.x_index.append(list(range(pos, pos + 4)))
-            pos += 4
-            if i < N:
-                w.append(U[i])
-                self.u_index.append(pos)
-                pos += 1
-        self.nw = pos
+        # stage-wise: x_index / u_index above
+        w = [v for i in range(N + 1) for v in ([X[i], U[i]] if i < N else [X[i]])]
         J = 0
         for i in range(N):
             J = J + ca.dot(Qd * X[i], X[i]) + R * U[i] ** 2
@@ -139,20 +152,13 @@ class _Transcription:
         else:  # zoh: u_i at both ends of interval i, so the end rates are not shared
             for i in range(N):
                 g.append(hermite_simpson_residual(fx, X[i], U[i], U[i], X[i + 1], dt, midpoint=s.midpoint))
-        self.ng = 4 * (N + 1)
         nlp = {"x": ca.vertcat(*w), "p": P, "f": J, "g": ca.vertcat(*g)}
         plugin, opts = self._plugin_and_options(s)
         # The JIT build writes its C source into the working directory and removes only the
         # copy in jit_options' directory (CasADi 3.8): building from inside that directory makes
         # them one file, removed with the solver, and leaves nothing in the checkout.
         with contextlib.chdir(opts["jit_options"]["directory"]) if s.jit else contextlib.nullcontext():
-            self.solver = ca.nlpsol("nmpc", plugin, nlp, opts)
-        self.DM = ca.DM  # the controller converts each measured state once, with this
-        names_in, names_out = self.solver.name_in(), self.solver.name_out()
-        assert names_in[:8] == ["x0", "p", "lbx", "ubx", "lbg", "ubg", "lam_x0", "lam_g0"], names_in
-        self.out_x, self.out_lam_x, self.out_lam_g = (names_out.index(n) for n in ("x", "lam_x", "lam_g"))
-
-        self._build_shifts()
+            return ca.nlpsol("nmpc", plugin, nlp, opts)
 
     def _build_shifts(self) -> None:
         """Warm-start shifts as CasADi functions acting on the solver's own DM outputs.
@@ -302,7 +308,8 @@ def nlp_parameter(x, params: Parameters, dt: float, s: NMPCSettings) -> np.ndarr
 def structure_key(settings: NMPCSettings, options: ModelOptions) -> str:
     """What the NLP's solver object depends on: the settings with the values that are NLP
     parameters (weights, terminal weight but not whether it is there) and those the solver
-    object never sees (fallback, warm start, guess) set to fixed values, and the model options.
+    object never sees (fallback, warm start, guess, whether the workflow compiles it) set to fixed
+    values, and the model options.
     A changed horizon or solver builds another solver; a changed mass, sample time, weight or
     torque bound does not."""
     fixed = replace(
@@ -315,18 +322,83 @@ def structure_key(settings: NMPCSettings, options: ModelOptions) -> str:
         warm_start=settings.warm_start and settings.warm_start_dual,  # IPOPT's warm-start options
         warm_start_dual=settings.warm_start and settings.warm_start_dual,
         initial_guess="zeros",
+        compile=True,
     )
     return repr((fixed, options))
 
 
+def structure_digest(settings: NMPCSettings, options: ModelOptions) -> str:
+    """A short name of :func:`structure_key` (16 hex digits of its SHA-256), for file names."""
+    import hashlib
+
+    return hashlib.sha256(structure_key(settings, options).encode()).hexdigest()[:16]
+
+
 _CACHE: dict[str, _Transcription] = {}
+
+COMPILE_FLAGS = ("-O1",)
+"""C compiler flags of a saved, compiled solver: measured on the default NLP, -O1 compiled in half
+the time of -O2 (29 s against 59 s on a loaded machine) and solved as fast (1.2 ms median per
+solve against 2.7 ms uncompiled); -O0 compiled in 8 s but solved in 2.2-2.5 ms."""
+
+
+def save_solver(settings: NMPCSettings, options: ModelOptions, path, compile: bool = True) -> dict[str, Any]:
+    """Build the solver of this structure and write it to ``path`` (CasADi's serialisation), with
+    its description in ``path + '.json'``; returns the description and the build time ``build_s``.
+
+    ``compile``: JIT-compile its functions with the system's C compiler (``cc``, COMPILE_FLAGS)
+    and embed the binary in the file (``jit_serialize: embed``), so loading needs no compiler.
+    Without a compiler on the PATH the uncompiled solver is saved, and the description says so:
+    the same NLP and solver, so the same iterates (measured: identical closed loops)."""
+    import json
+    import shutil
+
+    import casadi as ca
+
+    compiler = shutil.which("cc") or shutil.which("gcc") if compile else None
+    build = settings
+    if compiler:
+        extra = {"jit_serialize": "embed", "jit_options": {"compiler": compiler, "flags": list(COMPILE_FLAGS)}}
+        build = replace(settings, jit=True, solver_options=_merge(extra, dict(settings.solver_options)))
+    t0 = time.perf_counter()
+    solver = _Transcription(build, options).solver
+    build_s = time.perf_counter() - t0
+    meta = {
+        "structure": structure_key(settings, options),
+        "digest": structure_digest(settings, options),
+        "compiled": bool(compiler),
+        "compiler": f"{compiler} {' '.join(COMPILE_FLAGS)}" if compiler else None,
+        "reason": None if compiler else ("no C compiler (cc, gcc) on the PATH" if compile else "compile: false"),
+        "casadi": ca.__version__,
+    }
+    path = str(path)
+    tmp = path + ".tmp"
+    with open(tmp, "w") as fh:
+        fh.write(solver.serialize())
+    os.replace(tmp, path)
+    with open(path + ".json", "w") as fh:
+        json.dump(meta, fh, indent=2, sort_keys=True)
+        fh.write("\n")
+    return {**meta, "build_s": build_s}  # the build time stays out of the file (not reproducible)
 
 
 def _transcription(settings: NMPCSettings, options: ModelOptions) -> _Transcription:
-    """Build (or reuse) the solver of this structure (a build costs ~0.3 s; JIT 15-20 s)."""
+    """The solver of this structure: from this process' cache, else from a file registered with
+    :func:`hybridbalance.controllers.solver_files.use_solver_files`, else built (~0.3 s; with
+    ``jit`` 15-60 s)."""
     key = structure_key(settings, options)
     if key not in _CACHE:
-        _CACHE[key] = _Transcription(settings, options)
+        saved = registered(key)
+        if saved is None:
+            _CACHE[key] = _Transcription(settings, options)
+        else:
+            import casadi as ca
+
+            path, meta = saved
+            with open(path) as fh:
+                solver = ca.Function.deserialize(fh.read())
+            source = f"{'compiled' if meta['compiled'] else 'uncompiled'} file {os.path.basename(path)}"
+            _CACHE[key] = _Transcription(settings, options, solver=solver, source=source)
     return _CACHE[key]
 
 
@@ -526,6 +598,7 @@ class NMPCController:
         out.update(
             {
                 "solver": self.settings.solver,
+                "solver_source": self.problem.source,
                 "horizon": int(self.settings.horizon),
                 "solve_time_median_s": float(np.median(st)) if st.size else 0.0,
                 "solve_time_p99_s": float(np.percentile(st, 99)) if st.size else 0.0,

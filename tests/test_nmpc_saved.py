@@ -1,0 +1,99 @@
+"""Saved NMPC solvers (:func:`hybridbalance.controllers.nmpc.save_solver`, rule ``nmpc_solver``):
+a controller of the saved structure loads the file instead of building, any other builds; the
+loaded solver runs the same closed loop as a built one, compiled to 1e-9 rad, uncompiled to the bit."""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import replace
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from hybridbalance.controllers import nmpc, solver_files
+from hybridbalance.controllers.nmpc import NMPCController, save_solver, structure_digest, structure_key
+from hybridbalance.discretisation import rk4_step
+from hybridbalance.errors import UserError
+from hybridbalance.model import ModelOptions, Parameters, dynamics
+from hybridbalance.settings import NMPCSettings
+
+P = Parameters()
+S = NMPCSettings(horizon=12)
+
+
+@pytest.fixture
+def fresh(monkeypatch):
+    """No solver built or registered before the test, none left after it."""
+    monkeypatch.setattr(nmpc, "_CACHE", {})
+    monkeypatch.setattr(solver_files, "_FILES", {})
+
+
+def _closed_loop(c: NMPCController, deg: float = 30.0, steps: int = 25) -> np.ndarray:
+    x = np.array([0.0, math.radians(deg), 0.0, 0.0])
+    out = []
+    for k in range(steps):
+        u, info = c.make_step(k * c.sample_time, x)
+        assert not info.fallback
+        out.append([*x, u])
+        x = rk4_step(lambda x, u: dynamics(x, u, c.params), x, u, c.sample_time)
+    return np.array(out)
+
+
+def test_a_saved_uncompiled_solver_runs_the_built_ones_closed_loop_to_the_bit(tmp_path, fresh):
+    built = _closed_loop(NMPCController(P, 80.0, 0.02, S))
+    path = tmp_path / "s.casadi"
+    meta = save_solver(S, ModelOptions(), path, compile=False)
+    described = json.loads((tmp_path / "s.casadi.json").read_text())
+    assert described == {k: v for k, v in meta.items() if k != "build_s"}
+    assert described["compiled"] is False and described["reason"] == "compile: false"
+    assert described["structure"] == structure_key(S, ModelOptions())
+    assert described["digest"] == structure_digest(S, ModelOptions()) and len(described["digest"]) == 16
+    nmpc._CACHE.clear()
+    solver_files.use_solver_files([path])
+    c = NMPCController(P, 80.0, 0.02, S)
+    assert c.problem.source == "uncompiled file s.casadi"
+    assert c.problem.solver.get_function("nlp_grad").class_name() == "SXFunction"
+    assert c.statistics()["solver_source"] == "uncompiled file s.casadi"
+    np.testing.assert_array_equal(_closed_loop(c), built)
+    # another mass, bound and sample time: the same file; another horizon: a build of its own
+    other = NMPCController(Parameters(m_h=80.0), 40.0, 0.01, replace(S, R=0.5))
+    assert other.problem is c.problem
+    assert NMPCController(P, 80.0, 0.02, replace(S, horizon=13)).problem.source == "built"
+
+
+def test_without_a_c_compiler_the_uncompiled_solver_is_saved_and_says_why(tmp_path, fresh, monkeypatch):
+    monkeypatch.setattr("shutil.which", lambda name: None)
+    meta = save_solver(S, ModelOptions(), tmp_path / "s.casadi", compile=True)
+    assert (meta["compiled"], meta["compiler"], meta["reason"]) == (False, None, "no C compiler (cc, gcc) on the PATH")
+
+
+@pytest.mark.slow
+def test_a_saved_compiled_solver_runs_the_built_ones_closed_loop(tmp_path, fresh):
+    """The compile takes 10-60 s (gcc -O1 on the NLP's functions)."""
+    built = _closed_loop(NMPCController(P, 80.0, 0.02, S))
+    meta = save_solver(S, ModelOptions(), tmp_path / "s.casadi", compile=True)
+    assert meta["compiled"] is True and meta["compiler"].endswith(" -O1") and meta["reason"] is None
+    nmpc._CACHE.clear()
+    solver_files.use_solver_files([tmp_path / "s.casadi"])
+    c = NMPCController(P, 80.0, 0.02, S)
+    assert c.problem.source == "compiled file s.casadi"
+    # the NLP's functions are the embedded binary (External), not CasADi's virtual machine (SXFunction)
+    assert {c.problem.solver.get_function(n).class_name() for n in ("nlp_grad", "nlp_jac_fg", "nlp_hess_l")} == {
+        "External"
+    }
+    np.testing.assert_allclose(_closed_loop(c), built, rtol=0, atol=1e-9)
+
+
+def test_a_file_without_its_description_or_of_another_casadi_is_an_error_naming_it(tmp_path, fresh):
+    path = tmp_path / "s.casadi"
+    save_solver(S, ModelOptions(), path, compile=False)
+    (tmp_path / "t.casadi").write_text(path.read_text())
+    with pytest.raises(UserError, match=r"t\.casadi\.json: not the description of a saved NMPC solver"):
+        solver_files.use_solver_files([tmp_path / "t.casadi"])
+    meta = json.loads((tmp_path / "s.casadi.json").read_text())
+    (tmp_path / "s.casadi.json").write_text(json.dumps({**meta, "casadi": "0.0.1"}))
+    with pytest.raises(UserError, match=rf"s\.casadi: saved with CasADi 0\.0\.1, this is {ca.__version__}; rebuild it"):
+        solver_files.use_solver_files([path])
+    assert solver_files._FILES == {}
