@@ -5,8 +5,10 @@ default horizon and sample time) in the same process. The baseline is plain IPOP
 CasADi's defaults: MX graph not expanded, no warm start (CasADi's zero initial guess),
 IPOPT's default tolerance (1e-8) and iteration limit with MUMPS. Candidates: ``expand``,
 primal-dual warm start, JIT-compiled C (gcc -O2), tuned IPOPT, SQP (``sqpmethod``) with
-the QP solvers CasADi ships, the structure-exploiting solvers (fatrop; SQP with hpipm)
-and real-time iteration (one full SQP step per sample).
+the QP solvers CasADi ships, the structure-exploiting solvers (fatrop; SQP with hpipm),
+real-time iteration (one full SQP step per sample), and the pipeline's own configuration: the
+default settings with the solver saved once (compiled, or not) and loaded from the file, as the
+nmpc_solver rule and the jobs do (``sqp_qrqp_saved_compiled``, ``sqp_qrqp_saved_uncompiled``).
 
 The machine is noisy, so each closed loop is run ``--repeats`` times (default 3),
 interleaved across configurations (baseline, c1, c2, ..., baseline, c1, ...) so that a
@@ -18,15 +20,19 @@ Prints one JSON object per configuration and initial angle::
     config, solver, qpsol, theta0_deg, horizon, repeats, solves, median_ms, p99_ms, max_ms
     (wall time per make_step, i.e. per solve incl. warm-start bookkeeping), iterations
     (one run), failures, real_time_factor (simulated s / wall s of the closed loop),
-    build_s, job_wall_s (first build in the process + one closed loop: what a pipeline job
-    pays), pipeline_default (equal to NMPCSettings()), max_state_diff_vs_baseline
+    build_s (the controller's construction: a build, or the load of a saved file), job_wall_s
+    (first build or load in the process + one closed loop: what a pipeline job pays),
+    solver_source, compile_s and compiled (saved configurations: the one-off save per structure),
+    pipeline_default (the configuration the pipeline runs), max_state_diff_vs_baseline
     (inf-norm over all states and samples), max_theta_diff_rad, speedup_median
     (baseline median / median), speedup_range_over_repeats (per-repeat ratios)
 
 then one ``{"summary": true, ...}`` object per angle: the fastest configuration and the
 fastest one within ``--accuracy`` rad of the baseline, each with the three targets of
 the issue (``target_10x``, ``target_max_below_sample``, ``target_accuracy``), and the
-accurate configuration with the least ``job_wall_s`` (``fastest_accurate_per_job``). A
+accurate configuration with the least ``job_wall_s`` (``fastest_accurate_per_job``), and the
+pipeline's configuration (``pipeline``) with the targets of the speed issue (``target_20x``,
+``target_median_0_5_ms``, ``target_max_below_sample``, ``target_accuracy``). A
 configuration that cannot be built prints ``{"config": ..., "error": ...}``.
 
 Usage: ``python benchmarks/nmpc_speed.py [--quick] [--repeats R] [--duration S] [--only NAME ...]``.
@@ -40,17 +46,22 @@ import json
 import math
 import os
 import sys
+import tempfile
 import time
 from dataclasses import replace
 
 import numpy as np
 
-from hybridbalance.controllers.nmpc import NMPCController, NMPCSettings
-from hybridbalance.model import Parameters
+from hybridbalance.controllers import nmpc, solver_files
+from hybridbalance.controllers.nmpc import NMPCController, NMPCSettings, save_solver
+from hybridbalance.model import ModelOptions, Parameters
 from hybridbalance.plants.ode import ODEPlant
 from hybridbalance.simulate import simulate
 
 BASELINE = "ipopt_casadi_defaults"
+PIPELINE = "sqp_qrqp_saved_compiled" if NMPCSettings().compile else "sqp_qrqp_saved_uncompiled"
+"""The configuration the pipeline runs: NMPCSettings() from the nmpc_solver rule's file (compiled
+when ``nmpc.compile``; the row's ``compiled`` says whether a C compiler made it so)."""
 
 
 def configurations() -> dict[str, dict]:
@@ -73,6 +84,10 @@ def configurations() -> dict[str, dict]:
         "sqp_qrqp_warm_tol8": dict(sqp, tol=1e-8),
         "sqp_qrqp_warm_tol6": dict(sqp, tol=1e-6),
         "sqp_qrqp_warm_tol6_jit": dict(sqp, tol=1e-6, jit=True),
+        # the pipeline's own: NMPCSettings() loaded from the file the nmpc_solver rule saves
+        # (compiled when nmpc.compile and a C compiler; see SAVED)
+        "sqp_qrqp_saved_compiled": dict(sqp, tol=1e-6),
+        "sqp_qrqp_saved_uncompiled": dict(sqp, tol=1e-6),
         "sqp_qpoases_warm": dict(sqp, qpsol="qpoases", tol=1e-6, solver_options={"qpsol_options": {"sparse": True}}),
         # OSQP is left out: the exact-Hessian QPs are indefinite, OSQP rejects them
         # ("KKT matrix is not quasidefinite"), ~100 failures per run and a 0.3 rad deviation.
@@ -98,10 +113,35 @@ def _quiet_stdout():
             os.close(saved)
 
 
-def run(name, overrides, theta0_deg, duration, sample_time, u_max, params):
-    """One closed loop: (per-solve times in ms, record, statistics, build s, settings, loop wall s)."""
+SAVED = {"sqp_qrqp_saved_compiled": True, "sqp_qrqp_saved_uncompiled": False}
+"""Configurations whose solver is saved once per process (:func:`save_solver`, what the pipeline's
+nmpc_solver rule does; ``compile_s``) and loaded from the file, as a pipeline job loads it."""
+
+_CACHES: dict[str, dict] = {}  # per configuration: its own solver cache, so configurations of
+_FILES: dict[str, dict] = {}  # one structure (built, saved) never share a solver
+_COMPILE_S: dict[str, float] = {}
+_SAVED_META: dict[str, dict] = {}
+
+
+def _use_solvers_of(name: str, settings: NMPCSettings, workdir: str) -> None:
+    nmpc._CACHE = _CACHES.setdefault(name, {})
+    if name in SAVED and name not in _FILES:
+        path = os.path.join(workdir, f"{name}.casadi")
+        meta = save_solver(settings, ModelOptions(), path, compile=SAVED[name])
+        _COMPILE_S[name], _SAVED_META[name] = meta["build_s"], meta
+        solver_files._FILES = {}
+        solver_files.use_solver_files([path])
+        _FILES[name] = solver_files._FILES
+    solver_files._FILES = _FILES.get(name, {})
+
+
+def run(name, overrides, theta0_deg, duration, sample_time, u_max, params, workdir):
+    """One closed loop: (per-solve times in ms, record, statistics, build s, settings, loop wall s).
+
+    ``build_s`` is the controller's construction: a build, or the load of the saved file."""
     settings = replace(NMPCSettings(), **overrides)
     with _quiet_stdout():
+        _use_solvers_of(name, settings, workdir)
         t0 = time.perf_counter()
         ctrl = NMPCController(params, u_max, sample_time, settings)  # JIT/builds cached per process
         build_s = time.perf_counter() - t0
@@ -128,7 +168,9 @@ def main(argv=None) -> int:
     unknown = [n for n in names if n not in configs]
     if unknown:
         ap.error(f"unknown configuration(s) {unknown}; choose from {list(configs)}")
+    print(json.dumps(_run_info(argv if argv is not None else sys.argv[1:])), flush=True)
     first_build_s: dict[str, float] = {}
+    workdir = tempfile.mkdtemp(prefix="nmpc_speed_")
     for theta0 in angles:
         # repeats are interleaved (baseline, c1, c2, ..., baseline, c1, ...) so that a slow
         # spell of the machine hits every configuration alike; times are pooled per config
@@ -142,7 +184,7 @@ def main(argv=None) -> int:
                     continue  # did not build
                 try:
                     times, rec, st, build_s, settings, loop_s = run(
-                        name, configs[name], theta0, duration, a.sample_time, a.u_max, params
+                        name, configs[name], theta0, duration, a.sample_time, a.u_max, params, workdir
                     )
                     first_build_s.setdefault(name, build_s)  # later builds hit the per-process cache
                 except Exception as exc:  # a configuration that does not build is a result too
@@ -178,9 +220,13 @@ def main(argv=None) -> int:
                 "outcome": rec.outcome,
                 "real_time_factor": float((rec.t[-1] - rec.t[0]) / np.median(loops[name])),
                 "build_s": build_s,
-                # what one pipeline job pays: a fresh process builds the solver once, then runs
+                # what one pipeline job pays: a fresh process builds (or loads) the solver once, then runs
                 "job_wall_s": float(first_build_s[name] + np.median(loops[name])),
-                "pipeline_default": settings == NMPCSettings(),
+                "solver_source": st["solver_source"],
+                # the saved file's one-off compile (or uncompiled build), once per structure
+                "compile_s": _COMPILE_S.get(name),
+                "compiled": _SAVED_META[name]["compiled"] if name in SAVED else None,
+                "pipeline_default": name == PIPELINE,
             }
             if ref is not None:
                 n = min(len(ref), len(rec.x))
@@ -194,6 +240,32 @@ def main(argv=None) -> int:
             print(json.dumps(row), flush=True)
         print(json.dumps(_summary(rows, theta0, a.sample_time * 1e3, a.accuracy)), flush=True)
     return 0
+
+
+def _run_info(argv) -> dict:
+    """The run's first line: when, where and how (benchmarks/readme_performance.py prints it)."""
+    import datetime
+    import platform
+
+    import casadi
+
+    cpu = (
+        next(
+            (ln.split(":", 1)[1].strip() for ln in open("/proc/cpuinfo") if ln.startswith("model name")),
+            platform.processor(),
+        )
+        if os.path.exists("/proc/cpuinfo")
+        else platform.processor()
+    )
+    return {
+        "run": True,
+        "date_utc": datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M"),
+        "command": " ".join(["python benchmarks/nmpc_speed.py", *argv]),
+        "cpu": cpu,
+        "cores": os.cpu_count(),
+        "load_average_1min_at_start": round(os.getloadavg()[0], 2),
+        "casadi": casadi.__version__,
+    }
 
 
 def _reason(exc: Exception) -> str:
@@ -225,6 +297,28 @@ def _summary(rows, theta0, sample_ms, accuracy):
             "target_max_below_sample": r["max_ms"] < sample_ms,
             "target_accuracy": r["max_theta_diff_rad"] <= accuracy,
         }
+    pipe = next((r for r in rows if r["config"] == PIPELINE and "speedup_median" in r), None)
+    out["pipeline"] = (
+        {
+            "config": pipe["config"],
+            "compiled": pipe["compiled"],
+            "median_ms": pipe["median_ms"],
+            "max_ms": pipe["max_ms"],
+            "speedup_median": pipe["speedup_median"],
+            "speedup_range_over_repeats": pipe["speedup_range_over_repeats"],
+            "max_theta_diff_rad": pipe["max_theta_diff_rad"],
+            "job_wall_s": pipe["job_wall_s"],
+            "load_s": pipe["build_s"],
+            "compile_s": pipe["compile_s"],
+            "failures": pipe["failures"],
+            "target_20x": pipe["speedup_median"] >= 20.0,
+            "target_median_0_5_ms": pipe["median_ms"] <= 0.5,
+            "target_max_below_sample": pipe["max_ms"] < sample_ms,
+            "target_accuracy": pipe["max_theta_diff_rad"] <= accuracy,
+        }
+        if pipe
+        else None
+    )
     # per job rather than per solve: build (JIT compilation) plus one closed loop in a fresh process
     out["fastest_accurate_per_job"] = (
         {k: r[k] for k in ("config", "job_wall_s", "build_s", "median_ms", "speedup_median")}

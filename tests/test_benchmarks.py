@@ -70,6 +70,8 @@ def _row(name, median, theta_diff, max_ms=5.0, failures=0, base=10.0, job=1.0):
         "max_theta_diff_rad": theta_diff,
         "speedup_median": base / median,
         "speedup_range_over_repeats": [base / median, base / median],
+        "compile_s": 30.0 if name == bench.PIPELINE else None,
+        "compiled": True if name == bench.PIPELINE else None,
     }
 
 
@@ -91,6 +93,17 @@ def test_summary_judges_the_fastest_and_the_fastest_accurate_configuration():
     assert not slow["fastest"]["target_10x"] and not slow["fastest"]["target_max_below_sample"]
 
 
+def test_summary_judges_the_pipelines_configuration_against_the_speed_targets():
+    rows = [_row(bench.BASELINE, 10.0, 0.0), _row(bench.PIPELINE, 0.45, 1e-9, max_ms=8.0, job=0.6)]
+    p = bench._summary(rows, 45.0, sample_ms=20.0, accuracy=1e-3)["pipeline"]
+    assert p["config"] == bench.PIPELINE and p["load_s"] == 0.3 and p["compile_s"] == 30.0
+    assert p["target_20x"] and p["target_median_0_5_ms"] and p["target_max_below_sample"] and p["target_accuracy"]
+    rows = [_row(bench.BASELINE, 10.0, 0.0), _row(bench.PIPELINE, 0.6, 2e-3, max_ms=21.0)]
+    p = bench._summary(rows, 45.0, sample_ms=20.0, accuracy=1e-3)["pipeline"]
+    assert not (p["target_20x"] or p["target_median_0_5_ms"] or p["target_max_below_sample"] or p["target_accuracy"])
+    assert bench._summary([_row(bench.BASELINE, 10.0, 0.0)], 45.0, 20.0, 1e-3)["pipeline"] is None
+
+
 def test_error_reason_keeps_the_failed_assertion():
     exc = RuntimeError('Error in Function::call\n.../x.cpp:1: Assertion "a == b" failed:\nstructure mismatch\nSee gist')
     assert bench._reason(exc) == 'RuntimeError: .../x.cpp:1: Assertion "a == b" failed: structure mismatch'
@@ -102,3 +115,20 @@ def test_the_pipeline_default_is_among_the_benchmarked_configurations():
     from hybridbalance.controllers.nmpc import NMPCSettings
 
     assert any(replace(NMPCSettings(), **o) == NMPCSettings() for o in bench.configurations().values())
+    # the one marked as the pipeline's: the default settings, saved (compiled as nmpc.compile says) and loaded
+    assert replace(NMPCSettings(), **bench.configurations()[bench.PIPELINE]) == NMPCSettings()
+    assert bench.SAVED[bench.PIPELINE] is NMPCSettings().compile
+
+
+def test_the_readmes_solve_time_table_is_the_rendering_of_the_committed_benchmark_run():
+    """The README's NMPC table is generated (benchmarks/readme_performance.py) from the committed
+    JSON lines of a benchmark run, never typed: a hand edit of either fails here."""
+    spec = importlib.util.spec_from_file_location("readme_performance", _PATH.with_name("readme_performance.py"))
+    rp = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(rp)
+    readme = (_PATH.parents[1] / "README.md").read_text()
+    assert rp.replace_block(readme, rp.render()) == readme
+    info, rows, summaries, _ = rp.read(rp.RESULTS)
+    assert info["command"].startswith("python benchmarks/nmpc_speed.py") and "--quick" not in info["command"]
+    assert {r["theta0_deg"] for r in rows} == {45.0, 35.0} and len(summaries) == 2
+    assert sum(r["pipeline_default"] for r in rows) == 2 and all(s["pipeline"] for s in summaries)

@@ -205,3 +205,22 @@ def test_command_line_usage(capsys):
         main(["--help"])
     help_text = " ".join(capsys.readouterr().out.split())  # argparse wraps to the terminal width
     assert "Reference outputs: compare the pipeline's tables with the committed references." in help_text
+
+
+def test_rounding_sensitive_rows_have_their_own_tolerance_and_nothing_else_does(tmp_path):
+    """montecarlo_settling.csv's SMC row: numbers within 0.25 s pass, beyond fail; its text still
+    matches exactly; the other rows, and the same row in another file, keep the column tolerance."""
+    head = "controller,n_recovered,settling_mean_s\n"
+    ref = head + "lqr,39,3.40261\nsmc,40,2.72834\n"
+
+    def diffs(ours, name="montecarlo_settling.csv"):
+        _write(tmp_path / "ours" / name, ours)
+        return compare_tables(tmp_path / "ours" / name, _write(tmp_path / "ref" / name, ref), name)
+
+    assert diffs(head + "lqr,39,3.40261\nsmc,40,2.97834\n") == []  # 0.25 s: the edge passes
+    assert [d.column for d in diffs(head + "lqr,39,3.40261\nsmc,40,2.97835\n")] == ["settling_mean_s"]
+    assert [d.row for d in diffs(head + "lqr,39,3.40272\nsmc,40,2.72834\n")] == [0]  # lqr: 1e-4 s
+    assert [d.column for d in diffs(head + "lqr,39,3.40261\nsmc,39,2.72834\n")] == ["n_recovered"]
+    assert [d.reason for d in diffs(head + "lqr,39,3.40261\nsmc,40,not settled\n")] == ["text differs"]
+    other = diffs(head + "lqr,39,3.40261\nsmc,40,2.74931\n", name="table6_smc.csv")
+    assert [(d.row, d.column) for d in other] == [(1, "settling_mean_s")]

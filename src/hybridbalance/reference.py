@@ -15,6 +15,8 @@ matched by the column name's suffix, default :data:`DEFAULT_ABS_TOL`). The pipel
 deterministic on one machine (two cold runs give byte-identical tables, see
 ``tests/test_determinism.py``); the tolerances only absorb floating-point differences
 between machines of the same kind (different BLAS kernels, IPOPT iteration paths).
+Rows whose numbers a rounding-level change moves further (:data:`ROUNDING_SENSITIVE_ROWS`, shown
+by a run) get their own, wider tolerance; their text cells still match exactly.
 Text cells (outcomes, 'not settled', verdicts) must match exactly. Timing outputs
 (:data:`TIMING_FILES`, columns ending in ``_s_wall`` or named in
 :data:`TIMING_COLUMNS`) are excluded.
@@ -40,6 +42,7 @@ __all__ = [
     "Difference",
     "COLUMN_TOLERANCES",
     "DEFAULT_ABS_TOL",
+    "ROUNDING_SENSITIVE_ROWS",
     "TIMING_FILES",
     "REFERENCE_SOURCES",
 ]
@@ -57,6 +60,17 @@ COLUMN_TOLERANCES: dict[str, float] = {
     "slope": 1e-4,
     "probability": 1e-9,  # Monte-Carlo: seeded, so counts are exact
 }
+ROUNDING_SENSITIVE_ROWS: dict[str, tuple[str, str, float]] = {
+    "montecarlo_settling.csv": ("controller", "smc", 0.25),
+}
+"""Per file: (key column, its value, absolute tolerance of every number in those rows). The SMC's
+Monte-Carlo settling statistics (s; over 40 noisy closed loops of a switching law): one ulp more on
+each sample's initial angle moves the settling times of three of its 40 samples, by -1.88, +0.26 and
+-4e-6 s, and none of the LQR's or the hybrid's (``benchmarks/montecarlo_rounding_sensitivity.py``,
+``--controller smc``, ``lqr``, ``hybrid``, 2026-12-19); between two
+machines (AVX-512 and AVX2 kernels) the row's statistics moved by up to 0.19 s (p95) and its
+count not at all. Two such samples move a mean of 40 by at most 2 x (max - min) / 40 = 0.22 s, and a
+percentile by as much: 0.25 s. Counts are integers, so a changed count still shows."""
 TIMING_FILES = ("tableB1_timing.csv",)
 """Tables made of wall-clock measurements: the only outputs allowed to change between runs."""
 TIMING_COLUMNS = ("wall_time_s", "solve_time_total_s", "median_ms", "p99_ms", "max_ms")
@@ -114,11 +128,13 @@ def compare_tables(ours: Path, ref: Path, name: str | None = None) -> list[Diffe
         return [Difference(name, None, None, str(len(a)), str(len(b)), "row count differs")]
     base = Path(name).name
     columns = [c for c in a.columns if c in TEXT_ONLY_COLUMNS.get(base, a.columns)]
+    key, value, row_tol = ROUNDING_SENSITIVE_ROWS.get(base, (None, None, None))
+    sensitive = [key in b.columns and b[key][i] == value for i in range(len(b))]
     for col in columns:
         if col in TIMING_COLUMNS:
             continue
-        tol = _tolerance(col)
         for i, (x, y) in enumerate(zip(a[col], b[col])):
+            tol = row_tol if sensitive[i] else _tolerance(col)
             fx, fy = finite_float(x), finite_float(y)
             if fx is not None and fy is not None:
                 if abs(fx - fy) > tol:

@@ -1,0 +1,148 @@
+"""Regenerate the README's NMPC solve-time table from a run of ``benchmarks/nmpc_speed.py``.
+
+The table is not typed: it is this script's rendering of the run's JSON lines, kept in
+``benchmarks/results/nmpc_speed.jsonl`` and written between the README's markers
+``<!-- nmpc_speed: begin -->`` and ``<!-- nmpc_speed: end -->``; ``tests/test_benchmarks.py``
+checks that the README holds exactly this rendering of the committed file.
+
+Usage::
+
+    python benchmarks/nmpc_speed.py > benchmarks/results/nmpc_speed.jsonl
+    python benchmarks/readme_performance.py            # rewrite the README's block
+    python benchmarks/readme_performance.py --check    # exit 1 if the README differs
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+RESULTS = REPO / "benchmarks" / "results" / "nmpc_speed.jsonl"
+BEGIN, END = "<!-- nmpc_speed: begin -->", "<!-- nmpc_speed: end -->"
+
+
+def read(path: Path) -> tuple[dict, list[dict], list[dict], list[dict]]:
+    """(run info, configuration rows, summaries, errors) of a JSON-lines file, naming the file and
+    line of anything that is not one of the benchmark's objects."""
+    info, rows, summaries, errors = None, [], [], []
+    for n, line in enumerate(path.read_text().splitlines(), 1):
+        if not line.strip():
+            continue
+        try:
+            obj = json.loads(line)
+        except ValueError as exc:
+            raise SystemExit(f"{path}:{n}: not JSON ({exc})") from exc
+        if obj.get("run"):
+            info = obj
+        elif obj.get("summary"):
+            summaries.append(obj)
+        elif "error" in obj:
+            errors.append(obj)
+        elif "config" in obj and "median_ms" in obj:
+            rows.append(obj)
+        else:
+            raise SystemExit(f"{path}:{n}: not a line of benchmarks/nmpc_speed.py")
+    if info is None or not rows:
+        raise SystemExit(f"{path}: no run information or no configuration rows")
+    return info, rows, summaries, errors
+
+
+def _fmt(x: float, digits: int = 2) -> str:
+    return f"{x:.{digits}f}"
+
+
+def _speed(r: dict) -> str:
+    lo, hi = r["speedup_range_over_repeats"]
+    return f"{r['speedup_median']:.1f} [{lo:.1f}-{hi:.1f}]"
+
+
+def _diff(x: float) -> str:
+    return "0" if x == 0 else f"{x:.1e}"
+
+
+def render(path: Path = RESULTS) -> str:
+    info, rows, summaries, errors = read(path)
+    angles = sorted({r["theta0_deg"] for r in rows}, reverse=True)
+    by = {(r["config"], r["theta0_deg"]): r for r in rows}
+    configs = list(dict.fromkeys(r["config"] for r in rows))
+    deg = " / ".join(f"{a:g}" for a in angles)
+    out = [
+        f"Run of `{info['command']}` on {info['date_utc']} UTC ({info['cpu']}, {info['cores']} cores, "
+        f"1-min load average {info['load_average_1min_at_start']} at the start; CasADi {info['casadi']}); "
+        f"rendered by `python benchmarks/readme_performance.py` from `{path.relative_to(REPO).as_posix()}`. "
+        "Speed-up = baseline median / median; brackets: the range of the per-repeat ratios. "
+        "Job = the first build (or load of the saved file) in the process plus one closed loop.",
+        "",
+        f"| configuration | median ms ({deg} deg) | max ms | speed-up | max theta diff to baseline (rad) "
+        "| job s | solver |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for c in configs:
+        rs = [by.get((c, a)) for a in angles]
+        if any(r is None for r in rs):
+            continue
+        name = f"**{c} (pipeline)**" if rs[0]["pipeline_default"] else c
+        speed = " / ".join(_speed(r) for r in rs)
+        source = rs[0]["solver_source"].replace("file ", "file, ") if rs[0].get("solver_source") else ""
+        if rs[0].get("compile_s") is not None:
+            source += f" (saved in {rs[0]['compile_s']:.1f} s)"
+        out.append(
+            f"| {name} | {' / '.join(_fmt(r['median_ms']) for r in rs)} "
+            f"| {' / '.join(_fmt(r['max_ms'], 1) for r in rs)} "
+            f"| {speed} | {' / '.join(_diff(r['max_theta_diff_rad']) for r in rs)} "
+            f"| {' / '.join(_fmt(r['job_wall_s']) for r in rs)} | {source} |"
+        )
+    out.append("")
+    for s in summaries:
+        p = s.get("pipeline")
+        if not p:
+            continue
+        met = {
+            "20x": p["target_20x"],
+            "median <= 0.5 ms": p["target_median_0_5_ms"],
+            "max below the sample": p["target_max_below_sample"],
+            "within 1e-3 rad": p["target_accuracy"],
+        }
+        out.append(
+            f"- {s['theta0_deg']:g} deg, the pipeline's configuration ({p['config']}): "
+            f"{_speed(p).replace(' [', 'x [')}, "
+            f"median {p['median_ms']:.2f} ms, max {p['max_ms']:.1f} ms, {_diff(p['max_theta_diff_rad'])} rad; "
+            f"per job {p['job_wall_s']:.2f} s ({p['load_s']:.2f} s to load the file); targets: "
+            + ", ".join(f"{k} {'met' if v else 'not met'}" for k, v in met.items())
+            + "."
+        )
+    for e in errors:
+        out.append(f"- {e['config']} ({e['theta0_deg']:g} deg) did not build: {e['error']}")
+    return "\n".join(out) + "\n"
+
+
+def replace_block(readme: str, block: str) -> str:
+    if readme.count(BEGIN) != 1 or readme.count(END) != 1:
+        raise SystemExit(f"README.md: need exactly one {BEGIN} and one {END}")
+    head, rest = readme.split(BEGIN)
+    _, tail = rest.split(END)
+    return f"{head}{BEGIN}\n{block}{END}{tail}"
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--results", type=Path, default=RESULTS)
+    ap.add_argument("--readme", type=Path, default=REPO / "README.md")
+    ap.add_argument("--check", action="store_true", help="exit 1 if the README's block is not the rendering")
+    a = ap.parse_args(argv)
+    text = a.readme.read_text()
+    new = replace_block(text, render(a.results.resolve()))
+    if a.check:
+        if new != text:
+            print(f"{a.readme}: the nmpc_speed block is not the rendering of {a.results}", file=sys.stderr)
+            return 1
+        return 0
+    a.readme.write_text(new)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
