@@ -6,7 +6,7 @@ simulation: {sample_time: 0.02, u_max: 80.0, duration: 2.0, max_substep: 0.001, 
 metrics: {tolerance_fraction: 0.05, steady_state_fraction: 0.10, unsettled_factor: 1.2, weights: [0.18, 0.30, 0.20, 0.15, 0.17]}
 lqr: {Q: [20.0, 200.0, 20.0, 50.0], R: 1.0}
 hybrid: {theta_sw: 0.100}
-nmpc: {compile: false}  # the saved solvers stay uncompiled: a compile (~30 s per structure) would dominate these short runs
+nmpc: {}
 smc: {}
 contact: {}
 prototype: {manifest: config/test/prototype_logs.yaml}

@@ -276,13 +276,15 @@ class NMPCSettings:
     jit: bool = False
     """Just-in-time compile the NLP functions to C with the system compiler. Off: the build per
     process costs more than it saves over the few hundred solves of a pipeline job (README)."""
-    compile: bool = True
-    """Whether the workflow's rule ``nmpc_solver`` compiles the solver it saves for the jobs (JIT
-    to C, -O1, the binary embedded in the file; the jobs load it instead of building the NLP).
-    Measured on the default NLP: about 30 s to compile once per structure, then 1.2 ms per solve
-    against 2.7 ms uncompiled, the same closed loop to the bit (README, performance). Without a C
-    compiler, or false, the rule saves the uncompiled solver (0.13 s to load against 0.26 s to
-    build). Runs outside the workflow (CLI, tests) build in process unless given a saved file."""
+    compile: bool = False
+    """Whether the workflow's rule ``nmpc_solver`` compiles the solver it saves for the jobs (JIT to
+    C, -O1, the binary embedded in the file). Off: on a cold run of the default target the compile
+    costs more than it saves (measured 2026-12-19, fresh clones, 2 cores: 186.6 s without the saved
+    solver, 214.4 s with it compiled; 2 structures x 32 s to compile, 17 s of the jobs' CPU saved:
+    the pipeline's NMPC jobs run few solves). On: for many or long NMPC runs, e.g. a forensic grid
+    or reruns with changed parameters, which reuse the compiled file (README, performance). Off, or
+    without a C compiler, the rule saves the uncompiled solver, which a job loads in about half the
+    time of a build; the closed loops are the same to the bit either way."""
     warm_start: bool = True
     """Initialise each solve with the plan of the previous one shifted by one sample."""
     warm_start_dual: bool = True
