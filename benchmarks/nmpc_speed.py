@@ -220,6 +220,7 @@ def main(argv=None) -> int:
                 "outcome": rec.outcome,
                 "real_time_factor": float((rec.t[-1] - rec.t[0]) / np.median(loops[name])),
                 "build_s": build_s,
+                "first_build_s": first_build_s[name],  # the process' first build or load (first angle)
                 # what one pipeline job pays: a fresh process builds (or loads) the solver once, then runs
                 "job_wall_s": float(first_build_s[name] + np.median(loops[name])),
                 "solver_source": st["solver_source"],
@@ -308,7 +309,7 @@ def _summary(rows, theta0, sample_ms, accuracy):
             "speedup_range_over_repeats": pipe["speedup_range_over_repeats"],
             "max_theta_diff_rad": pipe["max_theta_diff_rad"],
             "job_wall_s": pipe["job_wall_s"],
-            "load_s": pipe["build_s"],
+            "load_s": pipe.get("first_build_s", pipe["build_s"]),
             "compile_s": pipe["compile_s"],
             "failures": pipe["failures"],
             "target_20x": pipe["speedup_median"] >= 20.0,

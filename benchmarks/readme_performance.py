@@ -96,6 +96,8 @@ def render(path: Path = RESULTS) -> str:
             f"| {' / '.join(_fmt(r['job_wall_s']) for r in rs)} | {source} |"
         )
     out.append("")
+    # a process builds (or loads) a solver once: at the first angle; later angles reuse it
+    first_build = {c: max(r["build_s"] for r in rows if r["config"] == c) for c in configs}
     for s in summaries:
         p = s.get("pipeline")
         if not p:
@@ -110,12 +112,12 @@ def render(path: Path = RESULTS) -> str:
             f"- {s['theta0_deg']:g} deg, the pipeline's configuration ({p['config']}): "
             f"{_speed(p).replace(' [', 'x [')}, "
             f"median {p['median_ms']:.2f} ms, max {p['max_ms']:.1f} ms, {_diff(p['max_theta_diff_rad'])} rad; "
-            f"per job {p['job_wall_s']:.2f} s ({p['load_s']:.2f} s to load the file); targets: "
-            + ", ".join(f"{k} {'met' if v else 'not met'}" for k, v in met.items())
-            + "."
+            f"per job {p['job_wall_s']:.2f} s ({first_build[p['config']]:.2f} s to load the file, "
+            "once per process); targets: " + ", ".join(f"{k} {'met' if v else 'not met'}" for k, v in met.items()) + "."
         )
     for e in errors:
-        out.append(f"- {e['config']} ({e['theta0_deg']:g} deg) did not build: {e['error']}")
+        text = e["error"] if len(e["error"]) <= 160 else e["error"][:160] + " ..."
+        out.append(f"- {e['config']} ({e['theta0_deg']:g} deg) did not build: {text}")
     return "\n".join(out) + "\n"
 
 

@@ -283,8 +283,8 @@ class NMPCSettings:
     solver, 214.4 s with it compiled; 2 structures x 32 s to compile, 17 s of the jobs' CPU saved:
     the pipeline's NMPC jobs run few solves). On: for many or long NMPC runs, e.g. a forensic grid
     or reruns with changed parameters, which reuse the compiled file (README, performance). Off, or
-    without a C compiler, the rule saves the uncompiled solver, which a job loads in about half the
-    time of a build; the closed loops are the same to the bit either way."""
+    without a C compiler, the rule saves the uncompiled solver, whose load costs about what a build
+    costs (0.22 s against 0.18-0.30 s here); the closed loops are the same to the bit either way."""
     warm_start: bool = True
     """Initialise each solve with the plan of the previous one shifted by one sample."""
     warm_start_dual: bool = True
