@@ -35,6 +35,8 @@ def read(path: Path) -> tuple[dict, list[dict], list[dict], list[dict]]:
             obj = json.loads(line)
         except ValueError as exc:
             raise SystemExit(f"{path}:{n}: not JSON ({exc})") from exc
+        if not isinstance(obj, dict):
+            raise SystemExit(f"{path}:{n}: not a line of benchmarks/nmpc_speed.py (not an object)")
         if obj.get("run"):
             info = obj
         elif obj.get("summary"):

@@ -66,7 +66,8 @@ def _row(name, median, theta_diff, max_ms=5.0, failures=0, base=10.0, job=1.0):
         "max_ms": max_ms,
         "failures": failures,
         "job_wall_s": job,
-        "build_s": job / 2,
+        "build_s": 0.0,  # a later angle: the solver came from the process' cache
+        "first_build_s": job / 2,
         "max_theta_diff_rad": theta_diff,
         "speedup_median": base / median,
         "speedup_range_over_repeats": [base / median, base / median],

@@ -86,6 +86,34 @@ def test_a_saved_compiled_solver_runs_the_built_ones_closed_loop(tmp_path, fresh
     np.testing.assert_allclose(_closed_loop(c), built, rtol=0, atol=1e-9)
 
 
+def test_a_jit_solver_without_a_compiler_is_saved_as_the_plain_solver(tmp_path, fresh, monkeypatch):
+    """nmpc.jit asks for compiled code: without a compiler the file holds the plain solver (never
+    C source that every job would compile again), and its description says why."""
+    monkeypatch.setattr("shutil.which", lambda name: None)
+    meta = save_solver(replace(S, jit=True), ModelOptions(), tmp_path / "s.casadi", compile=False)
+    assert (meta["compiled"], meta["reason"]) == (False, "no C compiler (cc, gcc) on the PATH")
+    solver_files.use_solver_files([tmp_path / "s.casadi"])
+    c = NMPCController(P, 80.0, 0.02, replace(S, jit=True))
+    assert c.problem.source == "uncompiled file s.casadi"
+    assert c.problem.solver.get_function("nlp_grad").class_name() == "SXFunction"
+
+
+def test_a_file_that_is_not_a_solver_of_its_structure_is_an_error_naming_it(tmp_path, fresh):
+    path = tmp_path / "s.casadi"
+    save_solver(S, ModelOptions(), path, compile=False)
+    path.write_text("not a serialised function")
+    solver_files.use_solver_files([path])
+    with pytest.raises(UserError, match=r"s\.casadi: not a loadable saved NMPC solver"):
+        NMPCController(P, 80.0, 0.02, S)
+    other = tmp_path / "other.casadi"  # a solver of another horizon, described as this structure
+    save_solver(replace(S, horizon=5), ModelOptions(), other, compile=False)
+    meta = json.loads((tmp_path / "other.casadi.json").read_text())
+    (tmp_path / "other.casadi.json").write_text(json.dumps({**meta, "structure": structure_key(S, ModelOptions())}))
+    solver_files.use_solver_files([other])
+    with pytest.raises(UserError, match=r"other\.casadi: its solver does not have this structure's inputs"):
+        NMPCController(P, 80.0, 0.02, S)
+
+
 def test_a_file_without_its_description_or_of_another_casadi_is_an_error_naming_it(tmp_path, fresh):
     path = tmp_path / "s.casadi"
     save_solver(S, ModelOptions(), path, compile=False)

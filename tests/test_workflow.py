@@ -109,10 +109,11 @@ def test_every_artifact_exists_and_tables_have_no_nan(test_run):
 @pytest.mark.slow
 def test_every_nmpc_run_loaded_the_saved_solver_of_its_structure(test_run, tmp_path):
     """The nmpc_solver rule saved one solver per structure (the test config's nmpc.compile is false:
-    uncompiled), and every run of the NMPC or the hybrid says it loaded one of them. A changed
-    horizon is another structure (a new nmpc_solver job); a changed mass, sample time or bound is not."""
+    uncompiled), and every run of the NMPC or the hybrid, the prototype twin's included, says it loaded
+    one of them. A changed horizon is another structure (a new nmpc_solver job); a changed mass,
+    sample time, bound, weight or fallback is not."""
     solvers = sorted((test_run / "results/solvers").glob("nmpc_*.casadi"))
-    assert len(solvers) == 2, solvers  # the plant's model and its reaction-torque variant
+    assert len(solvers) == 2, solvers  # the plant's model and its reaction-torque variant (the twin's too)
     for path in solvers:
         meta = json.loads(Path(f"{path}.json").read_text())
         assert (meta["compiled"], meta["reason"]) == (
@@ -123,17 +124,17 @@ def test_every_nmpc_run_loaded_the_saved_solver_of_its_structure(test_run, tmp_p
     seen = {}
     for run in sorted((test_run / "results").glob("**/*.json")):
         data = json.loads(run.read_text())
-        stats = data.get("statistics") if isinstance(data, dict) else None
-        if not isinstance(stats, dict):
+        if not isinstance(data, dict):
             continue
+        stats = data.get("statistics") if isinstance(data.get("statistics"), dict) else data  # twin: top level
         for key in ("controller_solver_source", "controller_nmpc_solver_source"):
             if key in stats:
                 seen[run.relative_to(test_run).as_posix()] = stats[key]
-    assert len(seen) >= 20 and {
-        "results/runs/initial_angle",
-        "results/runs/reaction_torque",
-        "results/runs/threshold",
-    } <= {k.rsplit("/", 1)[0] for k in seen}, sorted(seen)
+    folders = {k.rsplit("/", 1)[0] for k in seen}
+    # (the pulse runs start upright and stay in LQR: the hybrid builds its NMPC only when it needs it)
+    wanted = {"initial_angle", "reaction_torque", "threshold", "step", "friction"}
+    assert {f"results/runs/{w}" for w in wanted} | {"results/prototype/twin", "results/timing"} <= folders, folders
+    assert len(seen) >= 20, sorted(seen)
     assert {k: v for k, v in seen.items() if v not in names} == {}
     assert {v for k, v in seen.items() if "/reaction_torque/" in k} != {
         v for k, v in seen.items() if "/threshold/" in k
@@ -145,7 +146,13 @@ def test_every_nmpc_run_loaded_the_saved_solver_of_its_structure(test_run, tmp_p
         return _text(snakemake(["-n", "-c2", "--configfile", TEST_CONFIG, str(cfg)], cwd=test_run))
 
     assert "nmpc_solver" in planned({"nmpc": {"horizon": 40}})
-    moved = planned({"parameters": {"m_h": 50.0}, "simulation": {"sample_time": 0.01, "u_max": 70.0}})
+    moved = planned(
+        {
+            "parameters": {"m_h": 50.0},
+            "simulation": {"sample_time": 0.01, "u_max": 70.0},
+            "nmpc": {"Q": [100.0, 900.0, 10.0, 200.0], "R": 0.2, "fallback": "lqr"},
+        }
+    )
     assert "initial_angle_run" in moved and "nmpc_solver" not in moved
 
 

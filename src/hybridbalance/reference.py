@@ -69,8 +69,10 @@ each sample's initial angle moves the settling times of three of its 40 samples,
 -4e-6 s, and none of the LQR's or the hybrid's (``benchmarks/montecarlo_rounding_sensitivity.py``,
 ``--controller smc``, ``lqr``, ``hybrid``, 2026-12-19); between two
 machines (AVX-512 and AVX2 kernels) the row's statistics moved by up to 0.19 s (p95) and its
-count not at all. Two such samples move a mean of 40 by at most 2 x (max - min) / 40 = 0.22 s, and a
-percentile by as much: 0.25 s. Counts are integers, so a changed count still shows."""
+count not at all. Two such samples move a mean of 40 by at most 2 x (max - min) / 40 = 0.22 s; the
+minimum, maximum, SD and percentiles have no such bound (one sample moving 1.88 s can move the
+maximum by as much), so 0.25 s is an empirical tolerance: above the 0.19 s seen between machines,
+not a bound. Counts are integers, so a changed count still shows."""
 TIMING_FILES = ("tableB1_timing.csv",)
 """Tables made of wall-clock measurements: the only outputs allowed to change between runs."""
 TIMING_COLUMNS = ("wall_time_s", "solve_time_total_s", "median_ms", "p99_ms", "max_ms")

@@ -281,8 +281,9 @@ class NMPCSettings:
     C, -O1, the binary embedded in the file). Off: on a cold run of the default target the compile
     costs more than it saves (measured 2026-12-19, fresh clones, 2 cores: 186.6 s without the saved
     solver, 214.4 s with it compiled; 2 structures x 32 s to compile, 17 s of the jobs' CPU saved:
-    the pipeline's NMPC jobs run few solves). On: for many or long NMPC runs, e.g. a forensic grid
-    or reruns with changed parameters, which reuse the compiled file (README, performance). Off, or
+    the pipeline's NMPC jobs run few solves). On: for long NMPC runs of the default target, or reruns
+    with changed parameters, which reuse the compiled file (README, performance; the forensic runs
+    build their own solvers). Off, or
     without a C compiler, the rule saves the uncompiled solver, whose load costs about what a build
     costs (0.22 s against 0.18-0.30 s here); the closed loops are the same to the bit either way."""
     warm_start: bool = True

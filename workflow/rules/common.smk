@@ -5,6 +5,7 @@ import glob
 import os
 import sys
 
+from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
 from hybridbalance.config import reject_non_finite
@@ -244,35 +245,61 @@ def reaction_torque_runs(which, ext):
 # The NMPC solvers the jobs load (the nmpc_solver rule, solvers.smk): one file per NLP structure, named by its
 # digest. The structures are those of the config's run configurations, known when the workflow is
 # parsed (so that a SLURM job step, which parses it again for one job, knows them too): the plant's
-# model and its reaction-torque variant (reaction_torque_config). A job whose structure is not
-# among them builds its solver itself, and its run file says so (controller_solver_source).
-def _nmpc_structure(cfg):
-    from hybridbalance.config import as_settings
-    from hybridbalance.controllers.nmpc import structure_digest
+# model, its reaction-torque variant (reaction_torque_config) and the prototype twin's controller.
+# A job whose structure is not among them (the forensic runs) builds its solver itself, and its run
+# file says so (controller_solver_source).
+def _structure(settings, options):
+    """(digest, what nmpc_solver needs) of a run's NMPC, only what the solver depends on
+    (a changed weight or fallback changes neither) and whether to compile it."""
+    from hybridbalance.config import settings_to_mapping
+    from hybridbalance.controllers.nmpc import structure_digest, structure_settings
 
-    s = as_settings(cfg)
-    _, options = s.controller_model.apply(s.parameters, s.model)
-    return structure_digest(s.nmpc, options), {
-        "nmpc": cfg.get("nmpc", {}),
+    fixed = structure_settings(settings.nmpc)
+    return structure_digest(fixed, options), {
+        "nmpc": settings_to_mapping(fixed),
         "body_reaction_torque": options.body_reaction_torque,
+        "compile": settings.nmpc.compile,
     }
 
 
+def _nmpc_structure(cfg):
+    """The NMPC structure of a closed-loop run's config (the controllers' model, experiment.py)."""
+    from hybridbalance.config import as_settings
+
+    s = as_settings(cfg)
+    _, options = s.controller_model.apply(s.parameters, s.model)
+    return _structure(s, options)
+
+
+def _twin_structure(cfg):
+    """The NMPC structure of the prototype twin's controller (its own model and options)."""
+    from hybridbalance.prototype.twin import twin_controller_model
+
+    settings, _, options = twin_controller_model(cfg)
+    return _structure(settings, options)
+
+
+TWIN_CONFIG = subconfig("lqr", "nmpc", "hybrid", "prototype_twin")
 NMPC_STRUCTURES = dict(
-    _nmpc_structure(c) for c in (run_config("nmpc"), reaction_torque_config("nmpc"))
+    [
+        _nmpc_structure(run_config("nmpc")),
+        _nmpc_structure(reaction_torque_config("nmpc")),
+        _twin_structure(TWIN_CONFIG),
+    ]
 )
 
 
-def nmpc_solver(cfg_of):
+def nmpc_solver(cfg_of, structure=_nmpc_structure):
     """Input function: the saved solver of the NMPC structure a job's config runs (``cfg_of``: the
-    job's config or a function of its wildcards giving it), or none when the config has no NMPC
-    or its structure is not one of NMPC_STRUCTURES."""
+    job's config or a function of its wildcards giving it; ``structure``: how its runs build the
+    NMPC), or none when the config has no NMPC or its structure is not one of NMPC_STRUCTURES.
+    """
 
     def solver(wildcards):
         cfg = cfg_of(wildcards) if callable(cfg_of) else cfg_of
         if "nmpc" not in cfg:
             return []
-        digest, _ = _nmpc_structure(cfg)
+        digest, _ = structure(cfg)
         return (
             [f"results/solvers/nmpc_{digest}.casadi"]
             if digest in NMPC_STRUCTURES
@@ -280,6 +307,17 @@ def nmpc_solver(cfg_of):
         )
 
     return solver
+
+
+def nmpc_structure_of(digest):
+    """The nmpc_solver rule's params for ``digest``, or an error naming the file and the cause."""
+    if digest not in NMPC_STRUCTURES:
+        raise WorkflowError(
+            f"results/solvers/nmpc_{digest}.casadi: no NMPC structure of this config has digest "
+            f"{digest} (known: {sorted(NMPC_STRUCTURES)}); the file is written only for the "
+            "structures the config's runs use"
+        )
+    return NMPC_STRUCTURES[digest]
 
 
 def disturbance_run_config(kind, cfg=None):
@@ -452,6 +490,17 @@ MONTECARLO_RUN_SECTIONS = [
     "contact",
     "studies.montecarlo",
 ]
+
+
+MONOTONICITY_CHECK_CONFIG = run_config(
+    STUDIES["recoverable"]["check_controller"],
+    *RECOVERABLE_KEYS,
+    "studies.recoverable.check_controller",
+    "studies.recoverable.check_u_max",
+    "studies.recoverable.check_step_deg",
+    # the check runs at check_u_max, not at the study's bound
+    drop=["simulation.u_max"],
+)
 
 
 def recoverable_jobs():

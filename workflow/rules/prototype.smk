@@ -11,7 +11,7 @@ rule prototype_twin:
             controllers=[config["prototype_twin"]["controller"]],
             plants=[],
         ),
-        solver=nmpc_solver(subconfig("lqr", "nmpc", "hybrid", "prototype_twin")),
+        solver=nmpc_solver(TWIN_CONFIG, structure=_twin_structure),
     output:
         log="results/prototype/twin/twin_{tilt}deg.log",
         truth="results/prototype/twin/twin_{tilt}deg.truth.csv",
@@ -23,7 +23,7 @@ rule prototype_twin:
     conda:
         ENV
     params:
-        cfg=subconfig("lqr", "nmpc", "hybrid", "prototype_twin"),
+        cfg=TWIN_CONFIG,
     script:
         "../scripts/prototype_twin.py"
 

@@ -55,6 +55,7 @@ rule robustness_monotonicity_check:
             controllers=[STUDIES["recoverable"]["check_controller"]],
             plants=[STUDIES["recoverable"]["plant"]],
         ),
+        solver=nmpc_solver(MONOTONICITY_CHECK_CONFIG),
     output:
         table="results/tables/recoverable_monotonicity_check.csv",
     log:
@@ -64,15 +65,7 @@ rule robustness_monotonicity_check:
     conda:
         ENV
     params:
-        cfg=run_config(
-            STUDIES["recoverable"]["check_controller"],
-            *RECOVERABLE_KEYS,
-            "studies.recoverable.check_controller",
-            "studies.recoverable.check_u_max",
-            "studies.recoverable.check_step_deg",
-            # the check runs at check_u_max, not at the study's bound
-            drop=["simulation.u_max"],
-        ),
+        cfg=MONOTONICITY_CHECK_CONFIG,
     script:
         "../scripts/robustness_monotonicity_check.py"
 

@@ -19,6 +19,6 @@ rule nmpc_solver:
     conda:
         ENV
     params:
-        structure=lambda w: NMPC_STRUCTURES[w.digest],
+        structure=lambda w: nmpc_structure_of(w.digest),
     script:
         "../scripts/nmpc_solver.py"

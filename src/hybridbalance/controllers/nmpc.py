@@ -305,14 +305,12 @@ def nlp_parameter(x, params: Parameters, dt: float, s: NMPCSettings) -> np.ndarr
     return out
 
 
-def structure_key(settings: NMPCSettings, options: ModelOptions) -> str:
-    """What the NLP's solver object depends on: the settings with the values that are NLP
-    parameters (weights, terminal weight but not whether it is there) and those the solver
-    object never sees (fallback, warm start, guess, whether the workflow compiles it) set to fixed
-    values, and the model options.
-    A changed horizon or solver builds another solver; a changed mass, sample time, weight or
-    torque bound does not."""
-    fixed = replace(
+def structure_settings(settings: NMPCSettings) -> NMPCSettings:
+    """``settings`` with the values that are NLP parameters (weights; the terminal weight but not
+    whether it is there) and those the solver object never sees (fallback, warm start but what IPOPT
+    sees of it, guess, whether the workflow compiles it) set to fixed values: what the solver object
+    depends on, and all a saved solver's rule needs (a changed weight changes none of it)."""
+    return replace(
         settings,
         Q=(1.0, 1.0, 1.0, 1.0),
         R=1.0,
@@ -324,7 +322,13 @@ def structure_key(settings: NMPCSettings, options: ModelOptions) -> str:
         initial_guess="zeros",
         compile=True,
     )
-    return repr((fixed, options))
+
+
+def structure_key(settings: NMPCSettings, options: ModelOptions) -> str:
+    """What the NLP's solver object depends on: :func:`structure_settings` and the model options.
+    A changed horizon or solver builds another solver; a changed mass, sample time, weight or
+    torque bound does not."""
+    return repr((structure_settings(settings), options))
 
 
 def structure_digest(settings: NMPCSettings, options: ModelOptions) -> str:
@@ -355,11 +359,16 @@ def save_solver(settings: NMPCSettings, options: ModelOptions, path, compile: bo
 
     import casadi as ca
 
+    compile = compile or settings.jit  # a JIT solver is compiled: saved with its binary, never as C source
     compiler = shutil.which("cc") or shutil.which("gcc") if compile else None
-    build = settings
+    build = replace(settings, jit=False)
+    flags = list(COMPILE_FLAGS)
     if compiler:
-        extra = {"jit_serialize": "embed", "jit_options": {"compiler": compiler, "flags": list(COMPILE_FLAGS)}}
-        build = replace(settings, jit=True, solver_options=_merge(extra, dict(settings.solver_options)))
+        extra = {"jit_options": {"compiler": compiler, "flags": flags}}
+        merged = _merge(extra, dict(settings.solver_options))
+        merged["jit_serialize"] = "embed"
+        flags = list(merged["jit_options"].get("flags", flags))  # a user's own flags win; say which
+        build = replace(settings, jit=True, solver_options=merged)
     t0 = time.perf_counter()
     solver = _Transcription(build, options).solver
     build_s = time.perf_counter() - t0
@@ -367,7 +376,7 @@ def save_solver(settings: NMPCSettings, options: ModelOptions, path, compile: bo
         "structure": structure_key(settings, options),
         "digest": structure_digest(settings, options),
         "compiled": bool(compiler),
-        "compiler": f"{compiler} {' '.join(COMPILE_FLAGS)}" if compiler else None,
+        "compiler": f"{compiler} {' '.join(flags)}" if compiler else None,
         "reason": None if compiler else ("no C compiler (cc, gcc) on the PATH" if compile else "compile: false"),
         "casadi": ca.__version__,
     }
@@ -394,11 +403,19 @@ def _transcription(settings: NMPCSettings, options: ModelOptions) -> _Transcript
         else:
             import casadi as ca
 
+            from hybridbalance.errors import UserError
+
             path, meta = saved
-            with open(path) as fh:
-                solver = ca.Function.deserialize(fh.read())
+            try:
+                with open(path) as fh:
+                    solver = ca.Function.deserialize(fh.read())
+            except (OSError, RuntimeError) as exc:
+                raise UserError(f"{path}: not a loadable saved NMPC solver ({str(exc).splitlines()[0]})") from exc
             source = f"{'compiled' if meta['compiled'] else 'uncompiled'} file {os.path.basename(path)}"
-            _CACHE[key] = _Transcription(settings, options, solver=solver, source=source)
+            try:
+                _CACHE[key] = _Transcription(settings, options, solver=solver, source=source)
+            except AssertionError as exc:
+                raise UserError(f"{path}: its solver does not have this structure's inputs ({exc})") from exc
     return _CACHE[key]
 
 

@@ -248,6 +248,25 @@ def twin_manifest_entry(
     }
 
 
+def twin_controller_model(config=None):
+    """``(settings, params, options)`` of the twin's controller: the config's controller sections
+    with ``prototype_twin.controller_config`` over them, at the board's torque bound and loop
+    period; the car's parameters; its modelling options (the motors' reaction torque). What the
+    twin's runs build, and what the workflow reads to give their job the NMPC solver they load."""
+    from hybridbalance.config import as_settings, merge_mappings
+    from hybridbalance.settings import Settings
+
+    base = as_settings(config)
+    settings = base.prototype_twin
+    params = replace(TWIN_PARAMETERS, **{k: float(v) for k, v in settings.parameters.items()})
+    ccfg = merge_mappings(
+        merge_mappings(base.to_mapping(), settings.controller_config),
+        {"simulation": {"u_max": settings.u_max, "sample_time": settings.sample_time}},
+    )
+    controller_settings = Settings.from_mapping(ccfg, "prototype_twin.controller_config")
+    return controller_settings, params, ModelOptions(body_reaction_torque=settings.body_reaction_torque)
+
+
 def write_twin_logs(
     out_dir: str | Path,
     config: Mapping[str, Any] | None = None,
@@ -277,22 +296,12 @@ def write_twin_logs(
     list of Path
         The log files, in the order of ``initial_tilts_deg``.
     """
-    from hybridbalance.config import as_settings, merge_mappings
+    from hybridbalance.config import as_settings
     from hybridbalance.controllers import make_controller
-    from hybridbalance.settings import Settings
 
-    base = as_settings(config)
-    settings = base.prototype_twin
-    params = replace(TWIN_PARAMETERS, **{k: float(v) for k, v in settings.parameters.items()})
-    # the twin's controller: the config's controller sections with the twin's own over them, at
-    # the board's torque bound and loop period
-    ccfg = merge_mappings(
-        merge_mappings(base.to_mapping(), settings.controller_config),
-        {"simulation": {"u_max": settings.u_max, "sample_time": settings.sample_time}},
-    )
-    controller_settings = Settings.from_mapping(ccfg, "prototype_twin.controller_config")
+    settings = as_settings(config).prototype_twin
+    controller_settings, params, options = twin_controller_model(config)
     factory = controller_factory or make_controller
-    options = ModelOptions(body_reaction_torque=settings.body_reaction_torque)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths = []
@@ -314,6 +323,11 @@ def write_twin_logs(
         import pandas as pd
 
         pd.DataFrame(run.truth).to_csv(out / f"{stem}.truth.csv", index=False, float_format="%.10g")
-        (out / f"{stem}.meta.json").write_text(json.dumps(run.meta, indent=2) + "\n")
+        meta = dict(run.meta)
+        stats = controller.statistics() if hasattr(controller, "statistics") else {}
+        for key in ("solver_source", "nmpc_solver_source"):  # where the NMPC's solver came from
+            if key in stats:
+                meta[f"controller_{key}"] = stats[key]
+        (out / f"{stem}.meta.json").write_text(json.dumps(meta, indent=2) + "\n")
         paths.append(log)
     return paths
