@@ -368,10 +368,12 @@ def test_edit_of_contact_plant_reruns_the_friction_runs(work):
     _check(work, {})
 
 
-def test_edit_of_nmpc_module_reruns_what_an_nmpc_weight_reruns(work):
-    # Every job whose controller builds an NMPC (NMPC, hybrid, the twin's hybrid).
+def test_edit_of_nmpc_module_reruns_what_an_nmpc_weight_reruns_and_the_saved_solvers(work):
+    # Every job whose controller builds an NMPC (NMPC, hybrid, the twin's hybrid), and the two saved
+    # solvers (the plant's model, the reaction-torque one the twin shares), which a weight does not
+    # rerun: the weights are parameters of the saved NLP (nmpc.structure_settings).
     with _edited_module(work, "controllers/nmpc.py"):
-        _check(work, {**NMPC_DEPENDENT, **_robustness(work, ROB_HYBRID)})
+        _check(work, {**NMPC_DEPENDENT, "nmpc_solver": 2, **_robustness(work, ROB_HYBRID)})
     _check(work, {})
 
 
