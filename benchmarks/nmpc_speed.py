@@ -243,8 +243,9 @@ def main(argv=None) -> int:
     return 0
 
 
-def _run_info(argv) -> dict:
-    """The run's first line: when, where and how (benchmarks/readme_performance.py prints it)."""
+def _run_info(argv, script: str = "nmpc_speed.py") -> dict:
+    """The run's first line: when, where and how (benchmarks/readme_performance.py prints it);
+    ``script``: the benchmark's file name in ``benchmarks/`` (nmpc_structure.py uses this too)."""
     import datetime
     import platform
 
@@ -261,7 +262,7 @@ def _run_info(argv) -> dict:
     return {
         "run": True,
         "date_utc": datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M"),
-        "command": " ".join(["python benchmarks/nmpc_speed.py", *argv]),
+        "command": " ".join([f"python benchmarks/{script}", *argv]),
         "cpu": cpu,
         "cores": os.cpu_count(),
         "load_average_1min_at_start": round(os.getloadavg()[0], 2),

@@ -20,9 +20,17 @@ each in a closed loop from 45 deg on the ODE plant, next to the controller's own
 (:func:`gauss_newton_hess_lag`: the cost's constant Hessian alone, positive semi-definite,
 so HPIPM gets convex QPs), the latter on the compact NLP too. Prints one JSON object per
 configuration (median/max ms per solve, iterations, failures, max pitch difference to the
-controller's default).
+controller's default). HPIPM runs once more with ``inf: 1e4`` instead of the interface's
+default ``1e8`` for the unbounded variables (``lifted_sqp_hpipm_gauss_newton_inf1e4``): the
+interface gives every variable a box, infinite bounds replaced by ``inf``.
 
-Usage: ``python benchmarks/nmpc_structure.py [--theta0 DEG] [--duration S] [--gn-max-iter N]``.
+The first line is the run's information (as ``nmpc_speed.py`` prints it); the README's table of
+these configurations is ``benchmarks/readme_performance.py``'s rendering of the committed run
+``benchmarks/results/nmpc_structure.jsonl``.
+
+Usage: ``python benchmarks/nmpc_structure.py [--theta0 DEG ...] [--duration S] [--gn-max-iter N]
+[--output FILE]``. ``--output`` also writes the JSON lines to FILE: CasADi's HPIPM interface prints
+its dimensions to standard output, between them.
 """
 
 from __future__ import annotations
@@ -89,11 +97,13 @@ class LiftedNMPC:
         qpsol: str = "qrqp",
         hessian: str = "exact",
         max_iter: int | None = None,
+        qp_options: dict | None = None,
     ):
         """``hessian``: 'exact' (the Lagrangian's) or 'gauss_newton' (the cost's alone: Eq. 38 is
         quadratic, so it is the constant, positive semi-definite block diagonal of Q and R, given
         to ``sqpmethod`` as its ``hess_lag``; the defects' curvature is dropped). ``max_iter``:
-        the SQP iteration limit (default the settings'; Gauss-Newton converges linearly)."""
+        the SQP iteration limit (default the settings'; Gauss-Newton converges linearly).
+        ``qp_options``: merged into the QP solver's options (e.g. HPIPM's ``inf``)."""
         import casadi as ca
 
         N = self.N = s.horizon
@@ -148,6 +158,7 @@ class LiftedNMPC:
                 qo.update(struct)
             else:
                 qo.update({"print_iter": False, "print_header": False})
+            qo.update(qp_options or {})
             opts.update(
                 {
                     "qpsol": qpsol,
@@ -267,32 +278,67 @@ def _print_controller_row(name, theta0, ctrl, rec=None, ref=None) -> None:
     }
     if rec is not None:
         n = min(len(rec.x), len(ref.x))
-        row.update(outcome=rec.outcome, max_theta_diff_rad=float(np.max(np.abs(rec.x[:n, 1] - ref.x[:n, 1]))))
-    print(json.dumps(row), flush=True)
+        row.update(
+            outcome=rec.outcome,
+            max_theta_diff_rad=float(np.max(np.abs(rec.x[:n, 1] - ref.x[:n, 1]))),
+            reference=rec is ref,
+        )
+    emit(row)
+
+
+_OUTPUT: list = []  # the --output file, if any
+
+
+def emit(obj: dict) -> None:
+    """Print one JSON line, and append it to the ``--output`` file."""
+    line = json.dumps(obj)
+    print(line, flush=True)
+    for fh in _OUTPUT:
+        fh.write(line + "\n")
+        fh.flush()
+
+
+CONFIGURATIONS = (
+    # name, plugin, QP solver, Hessian, QP solver options
+    ("lifted_fatrop", "fatrop", None, "exact", None),
+    ("lifted_sqp_hpipm", "sqpmethod", "hpipm", "exact", None),
+    ("lifted_sqp_qrqp", "sqpmethod", "qrqp", "exact", None),
+    ("lifted_sqp_hpipm_gauss_newton", "sqpmethod", "hpipm", "gauss_newton", None),
+    ("lifted_sqp_hpipm_gauss_newton_inf1e4", "sqpmethod", "hpipm", "gauss_newton", {"inf": 1e4}),
+    ("lifted_sqp_qrqp_gauss_newton", "sqpmethod", "qrqp", "gauss_newton", None),
+)
+"""The lifted configurations, run after the controller's default and its Gauss-Newton variant."""
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--theta0", type=float, default=45.0, help="initial pitch (deg)")
+    ap.add_argument("--theta0", type=float, nargs="+", default=[45.0, 35.0], help="initial pitches (deg)")
     ap.add_argument("--duration", type=float, default=4.0, help="simulated seconds")
     ap.add_argument("--gn-max-iter", type=int, default=100, help="SQP iteration limit with the Gauss-Newton Hessian")
+    ap.add_argument("--output", help="also write the JSON lines to this file")
     a = ap.parse_args(argv)
+    from nmpc_speed import _run_info  # a sibling script: importable when this one runs as a script
+
+    args = argv if argv is not None else sys.argv[1:]
+    if a.output:
+        _OUTPUT.append(open(a.output, "w"))
+        i = args.index("--output")
+        args = args[:i] + args[i + 2 :]  # the run's command as it would print to standard output
+    emit(_run_info(args, "nmpc_structure.py"))
+    for theta0 in a.theta0:
+        _run_angle(theta0, a.duration, a.gn_max_iter)
+    return 0
+
+
+def _run_angle(theta0: float, duration: float, gn_max_iter: int) -> None:
     P, dt, u_max = Parameters(), 0.02, 80.0
-    x0 = [0.0, math.radians(a.theta0), 0.0, 0.0]
+    x0 = [0.0, math.radians(theta0), 0.0, 0.0]
     ref_ctrl = NMPCController(P, u_max, dt)
-    ref = simulate(ref_ctrl, ODEPlant(P), x0, a.duration, dt)
-    _print_controller_row("compact_sqp_qrqp (controller default)", a.theta0, ref_ctrl)
-    gn = compact_gauss_newton(P, u_max, dt, a.gn_max_iter)
-    _print_controller_row(
-        "compact_sqp_qrqp_gauss_newton", a.theta0, gn, simulate(gn, ODEPlant(P), x0, a.duration, dt), ref
-    )
-    for name, plugin, qpsol, hessian in (
-        ("lifted_fatrop", "fatrop", None, "exact"),
-        ("lifted_sqp_hpipm", "sqpmethod", "hpipm", "exact"),
-        ("lifted_sqp_qrqp", "sqpmethod", "qrqp", "exact"),
-        ("lifted_sqp_hpipm_gauss_newton", "sqpmethod", "hpipm", "gauss_newton"),
-        ("lifted_sqp_qrqp_gauss_newton", "sqpmethod", "qrqp", "gauss_newton"),
-    ):
+    ref = simulate(ref_ctrl, ODEPlant(P), x0, duration, dt)
+    _print_controller_row("compact_sqp_qrqp (controller default)", theta0, ref_ctrl, ref, ref)
+    gn = compact_gauss_newton(P, u_max, dt, gn_max_iter)
+    _print_controller_row("compact_sqp_qrqp_gauss_newton", theta0, gn, simulate(gn, ODEPlant(P), x0, duration, dt), ref)
+    for name, plugin, qpsol, hessian, qp_options in CONFIGURATIONS:
         try:
             c = LiftedNMPC(
                 plugin,
@@ -302,33 +348,33 @@ def main(argv=None) -> int:
                 NMPCSettings(),
                 qpsol or "qrqp",
                 hessian,
-                a.gn_max_iter if hessian != "exact" else None,
+                gn_max_iter if hessian != "exact" else None,
+                qp_options,
             )
-            rec = simulate(c, ODEPlant(P), x0, a.duration, dt)
+            rec = simulate(c, ODEPlant(P), x0, duration, dt)
         except Exception as exc:
-            print(
-                json.dumps({"config": name, "error": f"{type(exc).__name__}: {str(exc).splitlines()[-1][:300]}"}),
-                flush=True,
+            emit(
+                {
+                    "config": name,
+                    "theta0_deg": theta0,
+                    "error": f"{type(exc).__name__}: {str(exc).splitlines()[-1][:300]}",
+                }
             )
             continue
         t = np.asarray(c.times) * 1e3
         n = min(len(rec.x), len(ref.x))
-        print(
-            json.dumps(
-                {
-                    "config": name,
-                    "theta0_deg": a.theta0,
-                    "median_ms": float(np.median(t)),
-                    "max_ms": float(t.max()),
-                    "iterations": c.iters,
-                    "failures": c.failures,
-                    "outcome": rec.outcome,
-                    "max_theta_diff_rad": float(np.max(np.abs(rec.x[:n, 1] - ref.x[:n, 1]))),
-                }
-            ),
-            flush=True,
+        emit(
+            {
+                "config": name,
+                "theta0_deg": theta0,
+                "median_ms": float(np.median(t)),
+                "max_ms": float(t.max()),
+                "iterations": c.iters,
+                "failures": c.failures,
+                "outcome": rec.outcome,
+                "max_theta_diff_rad": float(np.max(np.abs(rec.x[:n, 1] - ref.x[:n, 1]))),
+            }
         )
-    return 0
 
 
 if __name__ == "__main__":

@@ -1,14 +1,16 @@
-"""Regenerate the README's NMPC solve-time table from a run of ``benchmarks/nmpc_speed.py``.
+"""Regenerate the README's NMPC solve-time tables from runs of ``benchmarks/nmpc_speed.py`` and
+``benchmarks/nmpc_structure.py``.
 
-The table is not typed: it is this script's rendering of the run's JSON lines, kept in
-``benchmarks/results/nmpc_speed.jsonl`` and written between the README's markers
-``<!-- nmpc_speed: begin -->`` and ``<!-- nmpc_speed: end -->``; ``tests/test_benchmarks.py``
-checks that the README holds exactly this rendering of the committed file.
+The tables are not typed: each is this script's rendering of a run's JSON lines, kept in
+``benchmarks/results/<benchmark>.jsonl`` and written between the README's markers
+``<!-- <benchmark>: begin -->`` and ``<!-- <benchmark>: end -->``; ``tests/test_benchmarks.py``
+checks that the README holds exactly these renderings of the committed files.
 
 Usage::
 
     python benchmarks/nmpc_speed.py > benchmarks/results/nmpc_speed.jsonl
-    python benchmarks/readme_performance.py            # rewrite the README's block
+    python benchmarks/nmpc_structure.py > benchmarks/results/nmpc_structure.jsonl
+    python benchmarks/readme_performance.py            # rewrite the README's blocks
     python benchmarks/readme_performance.py --check    # exit 1 if the README differs
 """
 
@@ -21,12 +23,17 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 RESULTS = REPO / "benchmarks" / "results" / "nmpc_speed.jsonl"
-BEGIN, END = "<!-- nmpc_speed: begin -->", "<!-- nmpc_speed: end -->"
+STRUCTURE_RESULTS = REPO / "benchmarks" / "results" / "nmpc_structure.jsonl"
+
+
+def markers(name: str) -> tuple[str, str]:
+    """The README's begin and end markers of benchmark ``name``'s block."""
+    return f"<!-- {name}: begin -->", f"<!-- {name}: end -->"
 
 
 def read(path: Path) -> tuple[dict, list[dict], list[dict], list[dict]]:
-    """(run info, configuration rows, summaries, errors) of a JSON-lines file, naming the file and
-    line of anything that is not one of the benchmark's objects."""
+    """(run info, configuration rows, summaries, errors) of a benchmark's JSON-lines file, naming
+    the file and line of anything that is not one of the benchmark's objects."""
     info, rows, summaries, errors = None, [], [], []
     for n, line in enumerate(path.read_text().splitlines(), 1):
         if not line.strip():
@@ -36,7 +43,7 @@ def read(path: Path) -> tuple[dict, list[dict], list[dict], list[dict]]:
         except ValueError as exc:
             raise SystemExit(f"{path}:{n}: not JSON ({exc})") from exc
         if not isinstance(obj, dict):
-            raise SystemExit(f"{path}:{n}: not a line of benchmarks/nmpc_speed.py (not an object)")
+            raise SystemExit(f"{path}:{n}: not a line of a benchmark (not an object)")
         if obj.get("run"):
             info = obj
         elif obj.get("summary"):
@@ -46,7 +53,7 @@ def read(path: Path) -> tuple[dict, list[dict], list[dict], list[dict]]:
         elif "config" in obj and "median_ms" in obj:
             rows.append(obj)
         else:
-            raise SystemExit(f"{path}:{n}: not a line of benchmarks/nmpc_speed.py")
+            raise SystemExit(f"{path}:{n}: not a line of a benchmark")
     if info is None or not rows:
         raise SystemExit(f"{path}: no run information or no configuration rows")
     return info, rows, summaries, errors
@@ -72,9 +79,7 @@ def render(path: Path = RESULTS) -> str:
     configs = list(dict.fromkeys(r["config"] for r in rows))
     deg = " / ".join(f"{a:g}" for a in angles)
     out = [
-        f"Run of `{info['command']}` on {info['date_utc']} UTC ({info['cpu']}, {info['cores']} cores, "
-        f"1-min load average {info['load_average_1min_at_start']} at the start; CasADi {info['casadi']}); "
-        f"rendered by `python benchmarks/readme_performance.py` from `{path.relative_to(REPO).as_posix()}`. "
+        _run_line(info, path) + " "
         "Speed-up = baseline median / median; brackets: the range of the per-repeat ratios. "
         "Job = the first build (or load of the saved file) in the process plus one closed loop.",
         "",
@@ -123,25 +128,79 @@ def render(path: Path = RESULTS) -> str:
     return "\n".join(out) + "\n"
 
 
-def replace_block(readme: str, block: str) -> str:
-    if readme.count(BEGIN) != 1 or readme.count(END) != 1:
-        raise SystemExit(f"README.md: need exactly one {BEGIN} and one {END}")
-    head, rest = readme.split(BEGIN)
-    _, tail = rest.split(END)
-    return f"{head}{BEGIN}\n{block}{END}{tail}"
+def _run_line(info: dict, path: Path) -> str:
+    return (
+        f"Run of `{info['command']}` on {info['date_utc']} UTC ({info['cpu']}, {info['cores']} cores, "
+        f"1-min load average {info['load_average_1min_at_start']} at the start; CasADi {info['casadi']}); "
+        f"rendered by `python benchmarks/readme_performance.py` from `{path.relative_to(REPO).as_posix()}`."
+    )
+
+
+def render_structure(path: Path = STRUCTURE_RESULTS) -> str:
+    """The table of ``benchmarks/nmpc_structure.py``'s run: per configuration and angle the median
+    and largest solve time, SQP (fatrop: interior-point) iterations and failures of the closed
+    loop, and its largest pitch difference to the controller's default."""
+    info, rows, _, errors = read(path)
+    angles = list(dict.fromkeys(r["theta0_deg"] for r in rows))
+    by = {(r["config"], r["theta0_deg"]): r for r in rows}
+    configs = list(dict.fromkeys(r["config"] for r in rows))
+    deg = " / ".join(f"{a:g}" for a in angles)
+    out = [
+        _run_line(info, path) + " One 4 s closed loop per configuration and angle, in one process.",
+        "",
+        f"| configuration ({deg} deg) | median ms | max ms | iterations (fatrop: interior-point) | failures "
+        "| max pitch diff to the default (rad) |",
+        "| --- | --- | --- | --- | --- | --- |",
+    ]
+    for c in configs:
+        rs = [by.get((c, a)) for a in angles]
+        if any(r is None for r in rs):
+            continue
+        diff = "-" if rs[0].get("reference") else " / ".join(_diff(r["max_theta_diff_rad"]) for r in rs)
+        cells = [
+            " / ".join(_fmt(r["median_ms"]) for r in rs),
+            " / ".join(_fmt(r["max_ms"], 1) for r in rs),
+            " / ".join(str(r["iterations"]) for r in rs),
+            " / ".join(str(r["failures"]) for r in rs),
+            diff,
+        ]
+        out.append(f"| {c} | " + " | ".join(cells) + " |")
+    for e in errors:
+        out.append(f"- {e['config']} ({e['theta0_deg']:g} deg) did not build: {e['error'][:160]}")
+    return "\n".join(out) + "\n"
+
+
+BLOCKS = {"nmpc_speed": (RESULTS, render), "nmpc_structure": (STRUCTURE_RESULTS, render_structure)}
+"""Benchmark name -> (its committed run, its rendering): one README block each."""
+
+
+def replace_block(readme: str, block: str, name: str = "nmpc_speed") -> str:
+    begin, end = markers(name)
+    if readme.count(begin) != 1 or readme.count(end) != 1:
+        raise SystemExit(f"README.md: need exactly one {begin} and one {end}")
+    head, rest = readme.split(begin)
+    _, tail = rest.split(end)
+    return f"{head}{begin}\n{block}{end}{tail}"
+
+
+def rendered(readme: str) -> str:
+    """``readme`` with every benchmark block replaced by the rendering of its committed run."""
+    for name, (path, fn) in BLOCKS.items():
+        readme = replace_block(readme, fn(path), name)
+    return readme
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--results", type=Path, default=RESULTS)
     ap.add_argument("--readme", type=Path, default=REPO / "README.md")
-    ap.add_argument("--check", action="store_true", help="exit 1 if the README's block is not the rendering")
+    ap.add_argument("--check", action="store_true", help="exit 1 if a README block is not its run's rendering")
     a = ap.parse_args(argv)
     text = a.readme.read_text()
-    new = replace_block(text, render(a.results.resolve()))
+    new = rendered(text)
     if a.check:
         if new != text:
-            print(f"{a.readme}: the nmpc_speed block is not the rendering of {a.results}", file=sys.stderr)
+            stale = [n for n, (p, fn) in BLOCKS.items() if replace_block(text, fn(p), n) != text]
+            print(f"{a.readme}: not the rendering of its committed run: {', '.join(stale)}", file=sys.stderr)
             return 1
         return 0
     a.readme.write_text(new)

@@ -122,14 +122,48 @@ def test_the_pipeline_default_is_among_the_benchmarked_configurations():
 
 
 def test_the_readmes_solve_time_table_is_the_rendering_of_the_committed_benchmark_run():
-    """The README's NMPC table is generated (benchmarks/readme_performance.py) from the committed
-    JSON lines of a benchmark run, never typed: a hand edit of either fails here."""
+    """The README's NMPC tables are generated (benchmarks/readme_performance.py) from the committed
+    JSON lines of benchmark runs, never typed: a hand edit of either fails here."""
     spec = importlib.util.spec_from_file_location("readme_performance", _PATH.with_name("readme_performance.py"))
     rp = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(rp)
     readme = (_PATH.parents[1] / "README.md").read_text()
-    assert rp.replace_block(readme, rp.render()) == readme
+    assert rp.rendered(readme) == readme
     info, rows, summaries, _ = rp.read(rp.RESULTS)
     assert info["command"].startswith("python benchmarks/nmpc_speed.py") and "--quick" not in info["command"]
     assert {r["theta0_deg"] for r in rows} == {45.0, 35.0} and len(summaries) == 2
     assert sum(r["pipeline_default"] for r in rows) == 2 and all(s["pipeline"] for s in summaries)
+
+
+def test_the_structure_table_is_a_full_run_with_every_configuration_at_both_angles():
+    """benchmarks/results/nmpc_structure.jsonl is a run of nmpc_structure.py (not a subset): the
+    controller's default as the reference, its Gauss-Newton variant and every lifted configuration
+    at 45 and 35 deg, as a row or as the error that stopped it."""
+    spec = importlib.util.spec_from_file_location("readme_performance", _PATH.with_name("readme_performance.py"))
+    rp = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(rp)
+    info, rows, _, errors = rp.read(rp.STRUCTURE_RESULTS)
+    assert info["command"].startswith("python benchmarks/nmpc_structure.py")
+    names = ["compact_sqp_qrqp (controller default)", "compact_sqp_qrqp_gauss_newton"]
+    names += [c[0] for c in structure.CONFIGURATIONS]
+    for theta0 in (45.0, 35.0):
+        got = [r["config"] for r in rows + errors if r["theta0_deg"] == theta0]
+        assert sorted(got) == sorted(names), theta0
+    refs = [r for r in rows if r.get("reference")]
+    assert [r["config"] for r in refs] == [names[0]] * 2 and all(r["max_theta_diff_rad"] == 0 for r in refs)
+
+
+def test_readme_performance_names_the_stale_block(tmp_path, capsys):
+    """--check fails on a README whose structure block was edited by hand, and says which block."""
+    spec = importlib.util.spec_from_file_location("readme_performance", _PATH.with_name("readme_performance.py"))
+    rp = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(rp)
+    readme = rp.rendered((_PATH.parents[1] / "README.md").read_text())
+    path = tmp_path / "README.md"
+    path.write_text(readme)
+    assert rp.main(["--readme", str(path), "--check"]) == 0
+    begin, _ = rp.markers("nmpc_structure")
+    path.write_text(readme.replace(begin + "\n", begin + "\nedited by hand\n"))
+    assert rp.main(["--readme", str(path), "--check"]) == 1
+    err = capsys.readouterr().err
+    assert "nmpc_structure" in err and "nmpc_speed" not in err
