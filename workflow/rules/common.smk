@@ -2,6 +2,7 @@
 # the package source files each rule's code depends on (its code inputs), file names of the cases.
 import copy
 import glob
+import json
 import os
 import sys
 
@@ -299,7 +300,7 @@ def nmpc_solver(cfg_of, structure=_nmpc_structure):
         cfg = cfg_of(wildcards) if callable(cfg_of) else cfg_of
         if "nmpc" not in cfg:
             return []
-        digest, _ = structure(cfg)
+        digest = _digest_of(structure, cfg)
         return (
             [f"results/solvers/nmpc_{digest}.casadi"]
             if digest in NMPC_STRUCTURES
@@ -307,6 +308,18 @@ def nmpc_solver(cfg_of, structure=_nmpc_structure):
         )
 
     return solver
+
+
+_DIGESTS = {}
+
+
+def _digest_of(structure, cfg):
+    """``structure(cfg)``'s digest, computed once per distinct config: parsing a config into settings
+    takes milliseconds, and the DAG asks for every NMPC job's (most jobs share a few configs)."""
+    key = (structure.__name__, json.dumps(cfg, sort_keys=True))
+    if key not in _DIGESTS:
+        _DIGESTS[key] = structure(cfg)[0]
+    return _DIGESTS[key]
 
 
 def nmpc_structure_of(digest):
