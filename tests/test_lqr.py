@@ -5,8 +5,46 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hybridbalance.controllers.lqr import LQRController, LQRSettings, lqr_gain
+from hybridbalance.controllers.lqr import LQRController, LQRSettings, care, lqr_gain
 from hybridbalance.model import ModelOptions, linearise
+
+
+def test_care_known_solutions():
+    """Closed forms: the scalar ``2 a p - b^2 p^2 / r + q = 0``, ``p = r (a + sqrt(a^2 + b^2 q / r)) / b^2``
+    (stable and unstable a), and the double integrator with Q = I, R = 1: ``P = [[3^0.5, 1], [1, 3^0.5]]``."""
+    for a, b, q, r in [(1.0, 2.0, 3.0, 0.5), (-2.0, 0.5, 4.0, 2.0), (0.0, 1.0, 1.0, 1.0)]:
+        p = r * (a + np.sqrt(a * a + b * b * q / r)) / (b * b)
+        np.testing.assert_allclose(care([[a]], [[b]], [[q]], [[r]]), [[p]], rtol=1e-14)
+    P = care([[0.0, 1.0], [0.0, 0.0]], [[0.0], [1.0]], np.eye(2), [[1.0]])
+    np.testing.assert_allclose(P, [[np.sqrt(3.0), 1.0], [1.0, np.sqrt(3.0)]], rtol=1e-14)
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_care_equals_scipy_and_solves_the_riccati_equation(seed):
+    """Random systems (n = 2..6, 1-2 inputs, positive semi-definite Q, some with unstable A): the
+    same P as SciPy's Schur-method solver, a residual at rounding, and A - B K Hurwitz."""
+    from scipy.linalg import solve_continuous_are
+
+    rng = np.random.default_rng(seed)
+    n, m = int(rng.integers(2, 7)), int(rng.integers(1, 3))
+    A, B = rng.normal(size=(n, n)), rng.normal(size=(n, m))
+    C = rng.normal(size=(n, n))
+    Q, R = C @ C.T, np.diag(rng.uniform(0.1, 10.0, m))
+    P = care(A, B, Q, R)
+    np.testing.assert_allclose(P, solve_continuous_are(A, B, Q, R), rtol=1e-8, atol=1e-10 * np.abs(P).max())
+    res = A.T @ P + P @ A - P @ B @ np.linalg.solve(R, B.T @ P) + Q
+    assert np.abs(res).max() <= 1e-10 * max(1.0, np.abs(P).max() * np.abs(A).max(), np.abs(Q).max())
+    np.testing.assert_array_equal(P, P.T)
+    assert np.all(np.linalg.eigvals(A - B @ np.linalg.solve(R, B.T @ P)).real < 0)
+
+
+def test_care_rejects_systems_without_a_stabilising_solution():
+    """An unstable mode no input reaches (not stabilisable), and an undetectable mode on the
+    imaginary axis (a Hamiltonian eigenvalue at 0): ValueError, not a wrong gain."""
+    with pytest.raises(ValueError, match="not stabilisable|not Hurwitz"):
+        care(np.diag([1.0, -1.0]), [[0.0], [1.0]], np.eye(2), [[1.0]])
+    with pytest.raises(ValueError, match="Hamiltonian eigenvalues"):
+        care([[0.0]], [[1.0]], [[0.0]], [[1.0]])
 
 
 @pytest.mark.parametrize("opt", [ModelOptions(False), ModelOptions(True)])

@@ -1,7 +1,7 @@
 """A run's trajectory file: RunRecord.save writes with the csv module (a run never imports pandas)
 exactly what pandas' ``to_csv(index=False, float_format="%.17g")`` writes, and reads back
-exactly; and a hybrid closed-loop job's imports stay free of pandas, SciPy's optimisers,
-matplotlib and python-control (an SMC job's load scipy.signal, and with it scipy.optimize)."""
+exactly; and a hybrid closed-loop job's imports stay free of pandas, SciPy (the LQR's Riccati
+equation is solved with NumPy), matplotlib and python-control (an SMC job's load scipy.signal)."""
 
 from __future__ import annotations
 
@@ -51,7 +51,7 @@ def test_save_writes_what_pandas_writes_and_reads_back_exactly(tmp_path, seed):
 
 def test_run_jobs_and_log_ingestion_import_no_library_they_do_not_use(tmp_path):
     """One process (each start-up costs a second): a closed-loop run job of the hybrid loads no
-    table, optimiser, signal-processing or plotting library; ingesting logs then loads pandas but no
+    table, SciPy, signal-processing or plotting library; ingesting logs then loads pandas but no
     optimiser (only fitting a filter's time constant needs one); an SMC run job then loads
     scipy.signal (its surface gain) but no plotting library, and cannot import pandas: ingestion
     has loaded it, so it is removed and made unimportable for the SMC run (an import raises)."""
@@ -64,7 +64,7 @@ def run(c):
     run_case("angle", {{"controller": c, "angle": 35.0, "duration": 0.2}}, cfg,
              rf"{tmp_path}/{{c}}.csv", rf"{tmp_path}/{{c}}.json")
 run("hybrid")
-heavy = [m for m in ("pandas", "scipy.optimize", "scipy.signal", "matplotlib", "control") if m in sys.modules]
+heavy = [m for m in ("pandas", "scipy", "matplotlib", "control") if m in sys.modules]
 import hybridbalance.prototype.ingest
 heavy += [f"ingest:{{m}}" for m in ("scipy.optimize", "scipy.signal", "matplotlib", "control") if m in sys.modules]
 for m in [m for m in sys.modules if m == "pandas" or m.startswith("pandas.")]:
