@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hybridbalance.controllers.lqr import LQRController, LQRSettings, care, lqr_gain
+from hybridbalance.controllers.lqr import LQRController, LQRSettings, care, lqr_gain, newton_kleinman
 from hybridbalance.model import ModelOptions, linearise
 
 
@@ -39,12 +39,39 @@ def test_care_equals_scipy_and_solves_the_riccati_equation(seed):
 
 
 def test_care_rejects_systems_without_a_stabilising_solution():
-    """An unstable mode no input reaches (not stabilisable), and an undetectable mode on the
-    imaginary axis (a Hamiltonian eigenvalue at 0): ValueError, not a wrong gain."""
-    with pytest.raises(ValueError, match="not stabilisable|not Hurwitz"):
+    """An unstable mode no input reaches (not stabilisable), and a mode on the imaginary axis the
+    cost does not see (a Hamiltonian eigenvalue at 0): ValueError, not a wrong gain."""
+    with pytest.raises(ValueError, match=r"^no stabilising Riccati solution: \(A, B\) is not stabilisable$"):
         care(np.diag([1.0, -1.0]), [[0.0], [1.0]], np.eye(2), [[1.0]])
-    with pytest.raises(ValueError, match="Hamiltonian eigenvalues"):
+    msg = r"^no stabilising Riccati solution: Hamiltonian eigenvalues on the imaginary axis \[.*0\.\s*\+0\.j"
+    with pytest.raises(ValueError, match=msg):
         care([[0.0]], [[1.0]], [[0.0]], [[1.0]])
+    with pytest.raises(ValueError, match=msg):  # the same at another scale of the spectrum
+        care([[0.0, 0.0], [0.0, -300.0]], [[1.0], [1.0]], np.diag([0.0, 1.0]), [[1.0]])
+    # within 1e-12 of the axis relative to the spectrum counts as on it (the eigenvector solution is
+    # ill-conditioned there): an unweighted mode at -1e-11 beside one at -300 (eigenvalues +-1e-11)
+    with pytest.raises(ValueError, match=r"^no stabilising Riccati solution: Hamiltonian eigenvalues on the imaginary"):
+        care(np.diag([-1e-11, -300.0]), [[1.0], [1.0]], np.diag([0.0, 1.0]), [[1.0]])
+
+
+def test_newton_kleinman_converges_quadratically_from_any_stabilising_guess(params):
+    """From the pipeline's system and a crude stabilising guess (the solution for 100 Q): the error
+    to SciPy's solution falls quadratically (each error at most 10 x the previous one squared,
+    relative) to rounding; zero steps return the guess."""
+    from scipy.linalg import solve_continuous_are
+
+    A, B = linearise(params)
+    Q, R = np.diag(LQRSettings().Q), np.atleast_2d(LQRSettings().R)
+    ref = solve_continuous_are(A, B, Q, R)
+    P0 = solve_continuous_are(A, B, 100 * Q, R)
+    assert newton_kleinman(A, B, Q, R, P0, 0) is P0
+    errs = [np.abs(newton_kleinman(A, B, Q, R, P0, k) - ref).max() / np.abs(ref).max() for k in range(1, 9)]
+    assert errs[0] > 1e-3 and errs[-1] < 1e-13, errs
+    for e0, e1 in zip(errs, errs[1:]):
+        assert e1 <= max(10 * e0**2, 1e-13), errs
+    np.testing.assert_allclose(care(A, B, Q, R), ref, rtol=1e-12)
+    P = newton_kleinman(A, B, Q, R, P0, 8)
+    np.testing.assert_array_equal(P, P.T)
 
 
 @pytest.mark.parametrize("opt", [ModelOptions(False), ModelOptions(True)])

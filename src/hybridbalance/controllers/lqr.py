@@ -11,7 +11,7 @@ from hybridbalance.controllers.base import StepInfo, saturate
 from hybridbalance.model import ModelOptions, Parameters, linearise
 from hybridbalance.settings import LQRSettings, Settings
 
-__all__ = ["LQRSettings", "LQRController", "lqr_gain", "care"]
+__all__ = ["LQRSettings", "LQRController", "lqr_gain", "care", "newton_kleinman"]
 
 
 def lqr_gain(
@@ -28,50 +28,54 @@ def lqr_gain(
     A, B = linearise(p, options)
     R = np.atleast_2d(settings.R)
     P = care(A, B, np.diag(settings.Q), R)
-    K = np.linalg.solve(R, B.T @ P)
-    return np.asarray(K, dtype=float).reshape(1, 4)
+    return np.linalg.solve(R, B.T @ P).reshape(1, 4)
 
 
-def care(A, B, Q, R, max_newton: int = 20) -> np.ndarray:
+NEWTON_STEPS = 3
+"""Newton-Kleinman steps after the eigenvector solution: its error is about 1e-13 relative here and
+each step squares it, so one step reaches rounding; three leave room for worse-conditioned
+eigenvectors (an error of 1e-2 goes 1e-4, 1e-8, 1e-16)."""
+
+
+def care(A, B, Q, R) -> np.ndarray:
     """The stabilising solution ``P`` of ``A^T P + P A - P B R^-1 B^T P + Q = 0``.
 
     The stable invariant subspace of the Hamiltonian ``[[A, -B R^-1 B^T], [-Q, -A^T]]`` (its
-    eigenvectors ``[U1; U2]`` of the eigenvalues with negative real part) gives ``P = U2 U1^-1``;
-    Newton-Kleinman steps (Kleinman 1968: from a stabilising gain, each step solves the Lyapunov
-    equation ``Ac^T X + X Ac = -(Q + K^T R K)`` of ``Ac = A - B K``, converging quadratically) then
-    refine it to rounding, whatever the conditioning of the eigenvectors. For the small systems
-    here (n = 4: 16 unknowns per Lyapunov solve). Raises ``ValueError`` when no stabilising
-    solution exists: an eigenvalue of the Hamiltonian on the imaginary axis (``(Q, A)`` with an
-    undetectable mode there), or ``(A, B)`` not stabilisable."""
-    A, B, Q, R = (np.atleast_2d(np.asarray(M, dtype=float)) for M in (A, B, Q, R))
-    n = A.shape[0]
+    eigenvectors ``[U1; U2]`` of the eigenvalues with negative real part: exactly n, the spectrum
+    being symmetric about the imaginary axis) gives ``P = U2 U1^-1``, which :func:`newton_kleinman`
+    refines to rounding. For the small systems here (n = 4: 16 unknowns per Lyapunov solve).
+    Raises ``ValueError`` when no stabilising solution exists: an eigenvalue of the Hamiltonian on
+    the imaginary axis (a mode there that ``Q`` does not see or ``B`` does not reach), or ``(A, B)``
+    not stabilisable (``U1`` singular)."""
+    A, B, Q, R = (np.atleast_2d(M) for M in (A, B, Q, R))
+    n = len(A)
     G = B @ np.linalg.solve(R, B.T)
     w, V = np.linalg.eig(np.block([[A, -G], [-Q, -A.T]]))
+    if np.abs(w.real).min() <= 1e-12 * np.abs(w).max():
+        raise ValueError(
+            f"no stabilising Riccati solution: Hamiltonian eigenvalues on the imaginary axis {np.sort_complex(w)}"
+        )
     stable = w.real < 0
-    scale = max(1.0, np.abs(w).max())
-    if stable.sum() != n or np.abs(w.real).min() <= 1e-12 * scale:
-        raise ValueError(f"no stabilising Riccati solution: Hamiltonian eigenvalues {np.sort_complex(w)}")
     U1, U2 = V[:n, stable], V[n:, stable]
-    if np.linalg.cond(U1) > 1e12:  # the stable subspace is not a graph over x: no stabilising P
+    if np.linalg.cond(U1) > 1e12:  # the stable subspace is not a graph over x
         raise ValueError("no stabilising Riccati solution: (A, B) is not stabilisable")
-    P = np.linalg.solve(U1.T, U2.T).T.real  # U2 U1^-1
-    P = 0.5 * (P + P.T)
+    return newton_kleinman(A, B, Q, R, np.linalg.solve(U1.T, U2.T).T.real, NEWTON_STEPS)
+
+
+def newton_kleinman(A, B, Q, R, P, steps: int) -> np.ndarray:
+    """``steps`` Newton steps on the Riccati equation from ``P`` (Kleinman 1968), whose gain
+    ``K = R^-1 B^T P`` must stabilise ``A``: each solves the Lyapunov equation
+    ``Ac^T X + X Ac = -(Q + K^T R K)`` of ``Ac = A - B K`` for the next ``P``. The iterates stay
+    stabilising and converge quadratically to the stabilising solution."""
+    n = len(A)
     eye = np.eye(n)
-    for _ in range(max_newton):
+    for _ in range(steps):
         K = np.linalg.solve(R, B.T @ P)
         Ac = A - B @ K
-        rhs = -(Q + K.T @ R @ K)
-        # vec(Ac^T X + X Ac) = (I (x) Ac^T + Ac^T (x) I) vec(X), vec stacking columns
-        X = np.linalg.solve(np.kron(eye, Ac.T) + np.kron(Ac.T, eye), rhs.reshape(-1, order="F"))
-        X = X.reshape(n, n, order="F")
-        X = 0.5 * (X + X.T)
-        done = np.abs(X - P).max() <= 4 * np.finfo(float).eps * np.abs(X).max()
-        P = X
-        if done:
-            break
-    K = np.linalg.solve(R, B.T @ P)
-    if not (np.all(np.isfinite(P)) and np.all(np.linalg.eigvals(A - B @ K).real < 0)):
-        raise ValueError("no stabilising Riccati solution: A - B K is not Hurwitz")
+        # vec(Ac^T X + X Ac) = (I (x) Ac^T + Ac^T (x) I) vec(X) with columns stacked; stacking rows
+        # instead (NumPy's ravel) gives the same equation for X^T, whose solution is the same
+        X = np.linalg.solve(np.kron(eye, Ac.T) + np.kron(Ac.T, eye), -(Q + K.T @ R @ K).ravel()).reshape(n, n)
+        P = 0.5 * (X + X.T)
     return P
 
 
