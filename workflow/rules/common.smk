@@ -315,7 +315,8 @@ _DIGESTS = {}
 
 def _digest_of(structure, cfg):
     """``structure(cfg)``'s digest, computed once per distinct config: parsing a config into settings
-    takes milliseconds, and the DAG asks for every NMPC job's (most jobs share a few configs)."""
+    takes milliseconds, and the DAG asks for every NMPC job's (most jobs share a few configs).
+    """
     key = (structure.__name__, json.dumps(cfg, sort_keys=True))
     if key not in _DIGESTS:
         _DIGESTS[key] = structure(cfg)[0]
