@@ -648,6 +648,11 @@ def test_a_failure_after_a_pause_falls_back_to_lqr_not_to_the_stale_plan():
     assert info.fallback and u == pytest.approx(float(np.clip(-(lqr_gain(P) @ x).item(), -UMAX, UMAX)))
     st = c.statistics()
     assert st["fallback_lqr"] == 1 and st["fallback_plan"] == 0
+    # one sample later a second failure: the LQR fallback left no plan, so LQR again
+    x = x0(24)
+    u, info = c.make_step(1.0 + DT, x)
+    assert info.fallback and u == pytest.approx(float(np.clip(-(lqr_gain(P) @ x).item(), -UMAX, UMAX)))
+    assert c.statistics()["fallback_lqr"] == 2 and c.statistics()["fallback_plan"] == 0
 
 
 def test_the_cold_start_guess_uses_the_prediction_models_options():

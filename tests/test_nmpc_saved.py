@@ -125,3 +125,138 @@ def test_a_file_without_its_description_or_of_another_casadi_is_an_error_naming_
     with pytest.raises(UserError, match=rf"s\.casadi: saved with CasADi 0\.0\.1, this is {ca.__version__}; rebuild it"):
         solver_files.use_solver_files([path])
     assert solver_files._FILES == {}
+
+
+class _RecordedBuild:
+    """Stands in for nmpc._Transcription in save_solver: records the settings of the build and
+    serialises to a marker, so the compile path is checked without compiling (the slow test
+    above compiles)."""
+
+    builds: list = []
+
+    def __init__(self, settings, options):
+        type(self).builds.append((settings, options))
+        self.solver = self
+
+    def serialize(self) -> str:
+        return "serialised solver"
+
+
+@pytest.mark.parametrize(
+    "settings, compile, flags",
+    [
+        (S, True, ["-O1"]),  # the default flags
+        (replace(S, jit=True), False, ["-O1"]),  # jit asks for compiled code even with compile false
+        (replace(S, solver_options={"jit_options": {"flags": ["-O3", "-g"]}, "print_time": True}), True, ["-O3", "-g"]),
+    ],
+)
+def test_with_a_compiler_the_solver_is_built_jit_and_embedded(tmp_path, monkeypatch, settings, compile, flags):
+    """With a C compiler: the build JIT-compiles with it (COMPILE_FLAGS unless the user's
+    solver_options give flags, which win and are what the description names), embeds the binary
+    (jit_serialize embed) and keeps the user's other options; the file holds the serialised solver,
+    written through a temporary file; the description says compiled, with which compiler."""
+    monkeypatch.setattr("shutil.which", lambda name: "/opt/bin/" + name)
+    monkeypatch.setattr(_RecordedBuild, "builds", [])
+    monkeypatch.setattr(nmpc, "_Transcription", _RecordedBuild)
+    path = tmp_path / "s.casadi"
+    meta = save_solver(settings, ModelOptions(body_reaction_torque=True), path, compile=compile)
+    ((built, options),) = _RecordedBuild.builds
+    assert options == ModelOptions(body_reaction_torque=True)
+    assert built.jit is True
+    expected = {"jit_options": {"compiler": "/opt/bin/cc", "flags": flags}, "jit_serialize": "embed"}
+    expected.update({k: v for k, v in settings.solver_options.items() if k != "jit_options"})
+    assert dict(built.solver_options) == expected
+    assert replace(built, jit=settings.jit, solver_options=settings.solver_options) == settings
+    assert path.read_text() == "serialised solver" and sorted(p.name for p in tmp_path.iterdir()) == [
+        "s.casadi",
+        "s.casadi.json",
+    ]
+    described = json.loads((tmp_path / "s.casadi.json").read_text())
+    assert described == {
+        "structure": structure_key(settings, ModelOptions(body_reaction_torque=True)),
+        "digest": structure_digest(settings, ModelOptions(body_reaction_torque=True)),
+        "compiled": True,
+        "compiler": "/opt/bin/cc " + " ".join(flags),
+        "reason": None,
+        "casadi": ca.__version__,
+    }
+    assert meta == {**described, "build_s": meta["build_s"]} and 0 <= meta["build_s"] < 1.0  # the recorded build
+    assert (tmp_path / "s.casadi.json").read_text() == json.dumps(described, indent=2, sort_keys=True) + "\n"
+
+
+def test_the_compiler_is_cc_else_gcc_and_compiling_is_the_default(tmp_path, monkeypatch):
+    monkeypatch.setattr("shutil.which", lambda name: "/opt/bin/gcc" if name == "gcc" else None)
+    monkeypatch.setattr(_RecordedBuild, "builds", [])
+    monkeypatch.setattr(nmpc, "_Transcription", _RecordedBuild)
+    meta = save_solver(S, ModelOptions(), tmp_path / "s.casadi")
+    ((built, _),) = _RecordedBuild.builds
+    assert built.jit and built.solver_options["jit_options"]["compiler"] == "/opt/bin/gcc"
+    assert meta["compiled"] is True and meta["compiler"] == "/opt/bin/gcc -O1"
+
+
+def test_without_compile_no_compiler_is_looked_for(tmp_path, monkeypatch):
+    """compile false (and no jit): the plain solver, without asking for a compiler."""
+    monkeypatch.setattr("shutil.which", lambda name: pytest.fail(f"looked for {name}"))
+    monkeypatch.setattr(_RecordedBuild, "builds", [])
+    monkeypatch.setattr(nmpc, "_Transcription", _RecordedBuild)
+    meta = save_solver(S, ModelOptions(), tmp_path / "s.casadi", compile=False)
+    ((built, _),) = _RecordedBuild.builds
+    assert built == S and (meta["compiled"], meta["compiler"], meta["reason"]) == (False, None, "compile: false")
+
+
+def test_the_parameter_takes_a_column_state_and_the_digest_the_model_options():
+    """nlp_parameter flattens the measured state whatever its shape; the structure's digest names the
+    model options too (a reaction-torque model gets a file of its own)."""
+    p = nmpc.nlp_parameter(np.zeros((4, 1)), P, 0.02, S)
+    assert p.shape == (nmpc.PARAMETER_SIZE,)
+    assert structure_digest(S, ModelOptions()) != structure_digest(S, ModelOptions(body_reaction_torque=True))
+
+
+def test_a_file_described_as_compiled_is_loaded_as_compiled_and_a_corrupt_one_named_with_casadis_reason(
+    tmp_path, fresh
+):
+    """The solver's source comes from the file's description (compiled or not); a file CasADi
+    cannot read is an error that quotes the first line of CasADi's reason."""
+    path = tmp_path / "s.casadi"
+    save_solver(S, ModelOptions(), path, compile=False)
+    meta = json.loads((tmp_path / "s.casadi.json").read_text())
+    (tmp_path / "s.casadi.json").write_text(json.dumps({**meta, "compiled": True}))
+    solver_files.use_solver_files([path])
+    assert NMPCController(P, 80.0, 0.02, S).problem.source == "compiled file s.casadi"
+    nmpc._CACHE.clear()
+    path.write_text("not a serialised function")
+    try:
+        ca.Function.deserialize("not a serialised function")
+    except RuntimeError as exc:
+        reason = str(exc).splitlines()[0]
+    with pytest.raises(UserError) as info:
+        NMPCController(P, 80.0, 0.02, S)
+    assert str(info.value) == f"{path}: not a loadable saved NMPC solver ({reason})"
+
+
+def test_the_structure_key_ignores_what_the_solver_object_never_sees():
+    """Weights, the terminal weight's size, the fallback and its gain, the cold-start guess and the
+    workflow's compile flag leave the solver as it is (one file serves them all); IPOPT's
+    warm-start options are part of it, and they are on only with both warm-start flags."""
+    o = ModelOptions()
+    base = replace(S, terminal_weight=1.0)
+    same = replace(
+        base,
+        Q=(1.0, 2.0, 3.0, 4.0),
+        R=0.7,
+        terminal_weight=3.0,
+        fallback="lqr",
+        fallback_lqr=nmpc.LQRSettings(Q=(1.0, 2.0, 3.0, 4.0), R=2.0),
+        initial_guess="zeros",
+        compile=not base.compile,
+    )
+    assert structure_key(same, o) == structure_key(base, o)
+    assert structure_key(replace(base, terminal_weight=0.0), o) != structure_key(base, o)
+    ipopt = replace(S, solver="ipopt")
+    off = structure_key(replace(ipopt, warm_start=False, warm_start_dual=False), o)
+    assert structure_key(ipopt, o) != off
+    assert structure_key(replace(ipopt, warm_start=True, warm_start_dual=False), o) == off
+    assert structure_key(replace(ipopt, warm_start=False, warm_start_dual=True), o) == off
+    # what the nmpc_solver rule builds from: both flags as IPOPT gets them
+    fixed = [nmpc.structure_settings(replace(ipopt, warm_start=w, warm_start_dual=d)) for w, d in [(1, 1), (1, 0)]]
+    assert [(f.warm_start, f.warm_start_dual) for f in fixed] == [(True, True), (False, False)]

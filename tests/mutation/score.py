@@ -49,6 +49,7 @@ GROUPS: dict[str, tuple[list[str], list[str]]] = {
             "tests/test_smc.py",
             "tests/test_nmpc.py",
             "tests/test_nmpc_independent.py",
+            "tests/test_nmpc_saved.py",
         ],
     ),
     "plants": (
