@@ -311,7 +311,7 @@ CONFIGURATIONS = (
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
     ap.add_argument("--theta0", type=float, nargs="+", default=[45.0, 35.0], help="initial pitches (deg)")
     ap.add_argument("--duration", type=float, default=4.0, help="simulated seconds")
     ap.add_argument("--gn-max-iter", type=int, default=100, help="SQP iteration limit with the Gauss-Newton Hessian")
@@ -322,8 +322,8 @@ def main(argv=None) -> int:
     args = argv if argv is not None else sys.argv[1:]
     if a.output:
         _OUTPUT.append(open(a.output, "w"))
-        i = args.index("--output")
-        args = args[:i] + args[i + 2 :]  # the run's command as it would print to standard output
+        # the run's command as it would print to standard output: without --output FILE / --output=FILE
+        args = [x for i, x in enumerate(args) if not (x.startswith("--output") or (i and args[i - 1] == "--output"))]
     emit(_run_info(args, "nmpc_structure.py"))
     for theta0 in a.theta0:
         _run_angle(theta0, a.duration, a.gn_max_iter)

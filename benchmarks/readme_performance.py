@@ -9,7 +9,7 @@ checks that the README holds exactly these renderings of the committed files.
 Usage::
 
     python benchmarks/nmpc_speed.py > benchmarks/results/nmpc_speed.jsonl
-    python benchmarks/nmpc_structure.py > benchmarks/results/nmpc_structure.jsonl
+    python benchmarks/nmpc_structure.py --output benchmarks/results/nmpc_structure.jsonl
     python benchmarks/readme_performance.py            # rewrite the README's blocks
     python benchmarks/readme_performance.py --check    # exit 1 if the README differs
 """
@@ -152,10 +152,14 @@ def render_structure(path: Path = STRUCTURE_RESULTS) -> str:
         "| max pitch diff to the default (rad) |",
         "| --- | --- | --- | --- | --- | --- |",
     ]
+    failed = {(e["config"], e["theta0_deg"]) for e in errors}
     for c in configs:
         rs = [by.get((c, a)) for a in angles]
+        missing = [a for a, r in zip(angles, rs) if r is None and (c, a) not in failed]
+        if missing:
+            raise SystemExit(f"{path}: {c} has neither a row nor an error at {missing} deg")
         if any(r is None for r in rs):
-            continue
+            continue  # its error is listed below the table
         diff = "-" if rs[0].get("reference") else " / ".join(_diff(r["max_theta_diff_rad"]) for r in rs)
         cells = [
             " / ".join(_fmt(r["median_ms"]) for r in rs),

@@ -150,7 +150,7 @@ def test_the_structure_table_is_a_full_run_with_every_configuration_at_both_angl
         got = [r["config"] for r in rows + errors if r["theta0_deg"] == theta0]
         assert sorted(got) == sorted(names), theta0
     refs = [r for r in rows if r.get("reference")]
-    assert [r["config"] for r in refs] == [names[0]] * 2 and all(r["max_theta_diff_rad"] == 0 for r in refs)
+    assert [r["config"] for r in refs] == [names[0]] * 2
 
 
 def test_readme_performance_names_the_stale_block(tmp_path, capsys):

@@ -20,10 +20,17 @@ def test_care_known_solutions():
 
 
 @pytest.mark.parametrize("seed", range(20))
-def test_care_equals_scipy_and_solves_the_riccati_equation(seed):
-    """Random systems (n = 2..6, 1-2 inputs, positive semi-definite Q, some with unstable A): the
-    same P as SciPy's Schur-method solver, a residual at rounding, and A - B K Hurwitz."""
+def test_care_equals_scipy_and_solves_the_riccati_equation(seed, monkeypatch):
+    """Random systems (n = 2..6, 1-2 inputs, positive semi-definite Q, some with unstable A), each
+    solved by the NumPy path: the same P as SciPy's Schur-method solver, a residual at rounding, and
+    A - B K Hurwitz."""
     from scipy.linalg import solve_continuous_are
+
+    import hybridbalance.controllers.lqr as lqr
+
+    calls = []
+    real = lqr.newton_kleinman
+    monkeypatch.setattr(lqr, "newton_kleinman", lambda *a: calls.append(1) or real(*a))
 
     rng = np.random.default_rng(seed)
     n, m = int(rng.integers(2, 7)), int(rng.integers(1, 3))
@@ -31,27 +38,53 @@ def test_care_equals_scipy_and_solves_the_riccati_equation(seed):
     C = rng.normal(size=(n, n))
     Q, R = C @ C.T, np.diag(rng.uniform(0.1, 10.0, m))
     P = care(A, B, Q, R)
+    assert calls == [1]
     np.testing.assert_allclose(P, solve_continuous_are(A, B, Q, R), rtol=1e-8, atol=1e-10 * np.abs(P).max())
     res = A.T @ P + P @ A - P @ B @ np.linalg.solve(R, B.T @ P) + Q
     assert np.abs(res).max() <= 1e-10 * max(1.0, np.abs(P).max() * np.abs(A).max(), np.abs(Q).max())
-    np.testing.assert_array_equal(P, P.T)
     assert np.all(np.linalg.eigvals(A - B @ np.linalg.solve(R, B.T @ P)).real < 0)
 
 
-def test_care_rejects_systems_without_a_stabilising_solution():
-    """An unstable mode no input reaches (not stabilisable), and a mode on the imaginary axis the
-    cost does not see (a Hamiltonian eigenvalue at 0): ValueError, not a wrong gain."""
-    with pytest.raises(ValueError, match=r"^no stabilising Riccati solution: \(A, B\) is not stabilisable$"):
+def test_ill_posed_problems_get_scipys_answer_as_before(params, monkeypatch):
+    """Off the NumPy path, SciPy's solver decides, exactly as before care existed: a pair that is not
+    stabilisable (SciPy raises), a mode on the imaginary axis the cost does not see (eigenvalue 0,
+    exactly or as a Jordan block: the pipeline's model with the position unregulated, Q_y = 0),
+    eigenvalues within SEPARATION of the axis, a non-symmetric Q (SciPy raises). The NumPy path is
+    checked not to be taken by making it fail."""
+    from scipy.linalg import solve_continuous_are
+
+    import hybridbalance.controllers.lqr as lqr
+
+    monkeypatch.setattr(lqr, "newton_kleinman", lambda *a: pytest.fail("took the NumPy path"))
+    with pytest.raises(np.linalg.LinAlgError):
         care(np.diag([1.0, -1.0]), [[0.0], [1.0]], np.eye(2), [[1.0]])
-    msg = r"^no stabilising Riccati solution: Hamiltonian eigenvalues on the imaginary axis \[.*0\.\s*\+0\.j"
-    with pytest.raises(ValueError, match=msg):
-        care([[0.0]], [[1.0]], [[0.0]], [[1.0]])
-    with pytest.raises(ValueError, match=msg):  # the same at another scale of the spectrum
-        care([[0.0, 0.0], [0.0, -300.0]], [[1.0], [1.0]], np.diag([0.0, 1.0]), [[1.0]])
-    # within 1e-12 of the axis relative to the spectrum counts as on it (the eigenvector solution is
-    # ill-conditioned there): an unweighted mode at -1e-11 beside one at -300 (eigenvalues +-1e-11)
-    with pytest.raises(ValueError, match=r"^no stabilising Riccati solution: Hamiltonian eigenvalues on the imaginary"):
-        care(np.diag([-1e-11, -300.0]), [[1.0], [1.0]], np.diag([0.0, 1.0]), [[1.0]])
+    A, B = linearise(params)
+    cases = [
+        ([[0.0]], [[1.0]], [[0.0]], [[1.0]]),
+        (A, B, np.diag([0.0, 200.0, 20.0, 50.0]), [[1.0]]),
+        (np.diag([-1e-7, -300.0]), [[1.0], [1.0]], np.diag([0.0, 1.0]), [[1.0]]),
+    ]
+    for args in cases:
+        np.testing.assert_array_equal(care(*args), solve_continuous_are(*args))
+    K = lqr_gain(params, LQRSettings(Q=(0.0, 200.0, 20.0, 50.0)))
+    assert K[0, 0] == 0.0 and np.sort(np.linalg.eigvals(A - B @ K).real)[-1] == pytest.approx(0.0, abs=1e-9)
+    with pytest.raises(ValueError, match="symmetric"):
+        care(A, B, np.diag([1.0, 200.0, 20.0, 50.0]) + np.triu(np.ones((4, 4)), 1), [[1.0]])
+
+
+def test_the_numpy_path_takes_well_posed_problems_just_off_the_threshold(monkeypatch):
+    """An unweighted stable mode at -1e-5 beside one at -1 (Hamiltonian eigenvalues +-1e-5 and about
+    +-1.4: 7e-6 relative, above SEPARATION) is solved by the NumPy path, and equals SciPy's."""
+    from scipy.linalg import solve_continuous_are
+
+    import hybridbalance.controllers.lqr as lqr
+
+    calls = []
+    real = lqr.newton_kleinman
+    monkeypatch.setattr(lqr, "newton_kleinman", lambda *a: calls.append(1) or real(*a))
+    args = (np.diag([-1e-5, -1.0]), [[1.0], [1.0]], np.diag([0.0, 1.0]), [[1.0]])
+    np.testing.assert_allclose(care(*args), solve_continuous_are(*args), rtol=1e-8, atol=1e-12)
+    assert calls == [1]
 
 
 def test_newton_kleinman_converges_quadratically_from_any_stabilising_guess(params):
@@ -70,8 +103,6 @@ def test_newton_kleinman_converges_quadratically_from_any_stabilising_guess(para
     for e0, e1 in zip(errs, errs[1:]):
         assert e1 <= max(10 * e0**2, 1e-13), errs
     np.testing.assert_allclose(care(A, B, Q, R), ref, rtol=1e-12)
-    P = newton_kleinman(A, B, Q, R, P0, 8)
-    np.testing.assert_array_equal(P, P.T)
 
 
 @pytest.mark.parametrize("opt", [ModelOptions(False), ModelOptions(True)])

@@ -260,3 +260,14 @@ def test_the_structure_key_ignores_what_the_solver_object_never_sees():
     # what the nmpc_solver rule builds from: both flags as IPOPT gets them
     fixed = [nmpc.structure_settings(replace(ipopt, warm_start=w, warm_start_dual=d)) for w, d in [(1, 1), (1, 0)]]
     assert [(f.warm_start, f.warm_start_dual) for f in fixed] == [(True, True), (False, False)]
+
+
+def test_the_nmpc_solver_rule_can_read_back_the_structure_it_is_given():
+    """The workflow hands the nmpc_solver rule settings_to_mapping(structure_settings(s)) as params,
+    and its script parses them back (as_settings): the round trip is the same structure."""
+    from hybridbalance.config import as_settings, settings_to_mapping
+
+    for s in (S, replace(S, solver="ipopt", terminal_weight=2.0), replace(S, warm_start=False)):
+        fixed = nmpc.structure_settings(s)
+        back = as_settings({"nmpc": settings_to_mapping(fixed)}).nmpc
+        assert back == fixed and structure_key(back, ModelOptions()) == structure_key(s, ModelOptions())

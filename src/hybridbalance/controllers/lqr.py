@@ -22,8 +22,9 @@ def lqr_gain(
     ``K = R^-1 B^T P`` with ``P`` from :func:`care` on the analytic linearisation
     :func:`hybridbalance.model.linearise`: what :func:`control.lqr` and
     :func:`scipy.linalg.solve_continuous_are` compute (``tests/test_lqr.py`` checks both). Solved
-    with NumPy alone because importing python-control costs 1-2 s, and SciPy's linear algebra
-    0.2-0.3 s, in every pipeline job that builds a controller.
+    with NumPy alone (for well-posed weights, see :func:`care`) because importing python-control
+    costs 1-2 s, and SciPy's linear algebra 0.55-0.75 CPU-s measured per job, in every pipeline job
+    that builds a controller.
     """
     A, B = linearise(p, options)
     R = np.atleast_2d(settings.R)
@@ -36,6 +37,12 @@ NEWTON_STEPS = 3
 each step squares it, so one step reaches rounding; three leave room for worse-conditioned
 eigenvectors (an error of 1e-2 goes 1e-4, 1e-8, 1e-16)."""
 
+SEPARATION = 1e-6
+"""The NumPy path needs every Hamiltonian eigenvalue at least this far from the imaginary axis,
+relative to the largest (-). A mode on the axis that Q does not see (an unregulated position,
+Q_y = 0) gives a Jordan block there, which ``eig`` places about sqrt(eps) ~ 1e-8 off the axis: 1e-6
+keeps such cases off the NumPy path. The pipeline's four gains have 0.086-0.105."""
+
 
 def care(A, B, Q, R) -> np.ndarray:
     """The stabilising solution ``P`` of ``A^T P + P A - P B R^-1 B^T P + Q = 0``.
@@ -44,22 +51,25 @@ def care(A, B, Q, R) -> np.ndarray:
     eigenvectors ``[U1; U2]`` of the eigenvalues with negative real part: exactly n, the spectrum
     being symmetric about the imaginary axis) gives ``P = U2 U1^-1``, which :func:`newton_kleinman`
     refines to rounding. For the small systems here (n = 4: 16 unknowns per Lyapunov solve).
-    Raises ``ValueError`` when no stabilising solution exists: an eigenvalue of the Hamiltonian on
-    the imaginary axis (a mode there that ``Q`` does not see or ``B`` does not reach), or ``(A, B)``
-    not stabilisable (``U1`` singular)."""
+
+    Only for well-posed problems: symmetric Q and R, every eigenvalue of the Hamiltonian at least
+    :data:`SEPARATION` (relative) off the imaginary axis and ``U1`` well conditioned. Anything else
+    (an unregulated or unreachable mode, a non-stabilisable pair, a non-symmetric weight) goes to
+    SciPy's Schur-method solver, as before this function existed, which returns its solution or
+    raises; SciPy is imported only then."""
     A, B, Q, R = (np.atleast_2d(M) for M in (A, B, Q, R))
     n = len(A)
-    G = B @ np.linalg.solve(R, B.T)
-    w, V = np.linalg.eig(np.block([[A, -G], [-Q, -A.T]]))
-    if np.abs(w.real).min() <= 1e-12 * np.abs(w).max():
-        raise ValueError(
-            f"no stabilising Riccati solution: Hamiltonian eigenvalues on the imaginary axis {np.sort_complex(w)}"
-        )
-    stable = w.real < 0
-    U1, U2 = V[:n, stable], V[n:, stable]
-    if np.linalg.cond(U1) > 1e12:  # the stable subspace is not a graph over x
-        raise ValueError("no stabilising Riccati solution: (A, B) is not stabilisable")
-    return newton_kleinman(A, B, Q, R, np.linalg.solve(U1.T, U2.T).T.real, NEWTON_STEPS)
+    if np.array_equal(Q, Q.T) and np.array_equal(R, R.T):
+        G = B @ np.linalg.solve(R, B.T)
+        w, V = np.linalg.eig(np.block([[A, -G], [-Q, -A.T]]))
+        if np.abs(w.real).min() > SEPARATION * np.abs(w).max():
+            stable = w.real < 0
+            U1, U2 = V[:n, stable], V[n:, stable]
+            if np.linalg.cond(U1) < 1e8:  # else the stable subspace is (nearly) not a graph over x
+                return newton_kleinman(A, B, Q, R, np.linalg.solve(U1.T, U2.T).T.real, NEWTON_STEPS)
+    from scipy.linalg import solve_continuous_are
+
+    return solve_continuous_are(A, B, Q, R)
 
 
 def newton_kleinman(A, B, Q, R, P, steps: int) -> np.ndarray:
