@@ -264,26 +264,38 @@ class LiftedNMPC:
         )
 
 
-def _print_controller_row(name, theta0, ctrl, rec=None, ref=None) -> None:
-    """One JSON line from an ``NMPCController``'s statistics; with ``rec`` and ``ref``, its outcome
-    and largest pitch difference to the reference run."""
+def _emit_row(name, theta0, median_ms, max_ms, iterations, failures, rec, ref) -> None:
+    """One JSON line of a closed loop ``rec``: its solve times, iterations, failures, outcome and
+    largest pitch difference to the reference run ``ref`` (``reference``: it is that run)."""
+    n = min(len(rec.x), len(ref.x))
+    emit(
+        {
+            "config": name,
+            "theta0_deg": theta0,
+            "median_ms": float(median_ms),
+            "max_ms": float(max_ms),
+            "iterations": iterations,
+            "failures": failures,
+            "outcome": rec.outcome,
+            "max_theta_diff_rad": float(np.max(np.abs(rec.x[:n, 1] - ref.x[:n, 1]))),
+            "reference": rec is ref,
+        }
+    )
+
+
+def _emit_controller_row(name, theta0, ctrl, rec, ref) -> None:
+    """:func:`_emit_row` from an ``NMPCController``'s statistics."""
     st = ctrl.statistics()
-    row = {
-        "config": name,
-        "theta0_deg": theta0,
-        "median_ms": st["solve_time_median_s"] * 1e3,
-        "max_ms": st["solve_time_max_s"] * 1e3,
-        "iterations": st["iterations_total"],
-        "failures": st["failures"],
-    }
-    if rec is not None:
-        n = min(len(rec.x), len(ref.x))
-        row.update(
-            outcome=rec.outcome,
-            max_theta_diff_rad=float(np.max(np.abs(rec.x[:n, 1] - ref.x[:n, 1]))),
-            reference=rec is ref,
-        )
-    emit(row)
+    _emit_row(
+        name,
+        theta0,
+        st["solve_time_median_s"] * 1e3,
+        st["solve_time_max_s"] * 1e3,
+        st["iterations_total"],
+        st["failures"],
+        rec,
+        ref,
+    )
 
 
 _OUTPUT: list = []  # the --output file, if any
@@ -335,9 +347,9 @@ def _run_angle(theta0: float, duration: float, gn_max_iter: int) -> None:
     x0 = [0.0, math.radians(theta0), 0.0, 0.0]
     ref_ctrl = NMPCController(P, u_max, dt)
     ref = simulate(ref_ctrl, ODEPlant(P), x0, duration, dt)
-    _print_controller_row("compact_sqp_qrqp (controller default)", theta0, ref_ctrl, ref, ref)
+    _emit_controller_row("compact_sqp_qrqp (controller default)", theta0, ref_ctrl, ref, ref)
     gn = compact_gauss_newton(P, u_max, dt, gn_max_iter)
-    _print_controller_row("compact_sqp_qrqp_gauss_newton", theta0, gn, simulate(gn, ODEPlant(P), x0, duration, dt), ref)
+    _emit_controller_row("compact_sqp_qrqp_gauss_newton", theta0, gn, simulate(gn, ODEPlant(P), x0, duration, dt), ref)
     for name, plugin, qpsol, hessian, qp_options in CONFIGURATIONS:
         try:
             c = LiftedNMPC(
@@ -362,19 +374,7 @@ def _run_angle(theta0: float, duration: float, gn_max_iter: int) -> None:
             )
             continue
         t = np.asarray(c.times) * 1e3
-        n = min(len(rec.x), len(ref.x))
-        emit(
-            {
-                "config": name,
-                "theta0_deg": theta0,
-                "median_ms": float(np.median(t)),
-                "max_ms": float(t.max()),
-                "iterations": c.iters,
-                "failures": c.failures,
-                "outcome": rec.outcome,
-                "max_theta_diff_rad": float(np.max(np.abs(rec.x[:n, 1] - ref.x[:n, 1]))),
-            }
-        )
+        _emit_row(name, theta0, np.median(t), t.max(), c.iters, c.failures, rec, ref)
 
 
 if __name__ == "__main__":
