@@ -142,6 +142,14 @@ class _RecordedBuild:
         return "serialised solver"
 
 
+@pytest.fixture
+def recorded(monkeypatch):
+    """save_solver's builds go to _RecordedBuild; the list of (settings, options) they were given."""
+    monkeypatch.setattr(_RecordedBuild, "builds", [])
+    monkeypatch.setattr(nmpc, "_Transcription", _RecordedBuild)
+    return _RecordedBuild.builds
+
+
 @pytest.mark.parametrize(
     "settings, compile, flags",
     [
@@ -150,17 +158,15 @@ class _RecordedBuild:
         (replace(S, solver_options={"jit_options": {"flags": ["-O3", "-g"]}, "print_time": True}), True, ["-O3", "-g"]),
     ],
 )
-def test_with_a_compiler_the_solver_is_built_jit_and_embedded(tmp_path, monkeypatch, settings, compile, flags):
+def test_with_a_compiler_the_build_is_jit_and_embedded(tmp_path, monkeypatch, recorded, settings, compile, flags):
     """With a C compiler: the build JIT-compiles with it (COMPILE_FLAGS unless the user's
     solver_options give flags, which win and are what the description names), embeds the binary
     (jit_serialize embed) and keeps the user's other options; the file holds the serialised solver,
     written through a temporary file; the description says compiled, with which compiler."""
     monkeypatch.setattr("shutil.which", lambda name: "/opt/bin/" + name)
-    monkeypatch.setattr(_RecordedBuild, "builds", [])
-    monkeypatch.setattr(nmpc, "_Transcription", _RecordedBuild)
     path = tmp_path / "s.casadi"
     meta = save_solver(settings, ModelOptions(body_reaction_torque=True), path, compile=compile)
-    ((built, options),) = _RecordedBuild.builds
+    ((built, options),) = recorded
     assert options == ModelOptions(body_reaction_torque=True)
     assert built.jit is True
     expected = {"jit_options": {"compiler": "/opt/bin/cc", "flags": flags}, "jit_serialize": "embed"}
@@ -184,23 +190,19 @@ def test_with_a_compiler_the_solver_is_built_jit_and_embedded(tmp_path, monkeypa
     assert (tmp_path / "s.casadi.json").read_text() == json.dumps(described, indent=2, sort_keys=True) + "\n"
 
 
-def test_the_compiler_is_cc_else_gcc_and_compiling_is_the_default(tmp_path, monkeypatch):
+def test_the_compiler_is_cc_else_gcc_and_compiling_is_the_default(tmp_path, monkeypatch, recorded):
     monkeypatch.setattr("shutil.which", lambda name: "/opt/bin/gcc" if name == "gcc" else None)
-    monkeypatch.setattr(_RecordedBuild, "builds", [])
-    monkeypatch.setattr(nmpc, "_Transcription", _RecordedBuild)
     meta = save_solver(S, ModelOptions(), tmp_path / "s.casadi")
-    ((built, _),) = _RecordedBuild.builds
+    ((built, _),) = recorded
     assert built.jit and built.solver_options["jit_options"]["compiler"] == "/opt/bin/gcc"
     assert meta["compiled"] is True and meta["compiler"] == "/opt/bin/gcc -O1"
 
 
-def test_without_compile_no_compiler_is_looked_for(tmp_path, monkeypatch):
+def test_without_compile_no_compiler_is_looked_for(tmp_path, monkeypatch, recorded):
     """compile false (and no jit): the plain solver, without asking for a compiler."""
     monkeypatch.setattr("shutil.which", lambda name: pytest.fail(f"looked for {name}"))
-    monkeypatch.setattr(_RecordedBuild, "builds", [])
-    monkeypatch.setattr(nmpc, "_Transcription", _RecordedBuild)
     meta = save_solver(S, ModelOptions(), tmp_path / "s.casadi", compile=False)
-    ((built, _),) = _RecordedBuild.builds
+    ((built, _),) = recorded
     assert built == S and (meta["compiled"], meta["compiler"], meta["reason"]) == (False, None, "compile: false")
 
 
