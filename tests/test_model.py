@@ -19,6 +19,7 @@ from hybridbalance.model import (
     linearise,
     mass_matrix,
     parameter_vector,
+    scalar_accelerations,
 )
 
 OPTIONS = [ModelOptions(False), ModelOptions(True)]
@@ -217,3 +218,22 @@ def test_single_precision_states_are_computed_in_double_precision(params):
     np.testing.assert_array_equal(
         dynamics_vectorised(X, U, params), dynamics_vectorised(X.astype(float), U.astype(float), params)
     )
+
+
+@pytest.mark.parametrize("opt", OPTIONS)
+def test_scalar_accelerations_equal_the_general_form_bit_for_bit(opt):
+    """The plant's float form against Eq. 31 as accelerations() writes it: identical floats (==, not
+    approx) for random states, torques, forces and parameter sets, so the closed loops built on it
+    are those of the general form to the last bit; each parameter moves the result."""
+    rng = np.random.default_rng(11)
+    names = list(Parameters.__dataclass_fields__)
+    for _ in range(8):
+        p = Parameters(**{n: v * rng.uniform(0.5, 2.0) for n, v in Parameters().as_dict().items() if n in names})
+        f = scalar_accelerations(p, opt)
+        for theta, thetadot, u, force in rng.normal(scale=[1.0, 2.0, 40.0, 30.0], size=(25, 4)):
+            assert f(theta, thetadot, u, force) == accelerations(theta, thetadot, u, force, p, opt)
+        for n in names:
+            q = Parameters(**{**{k: getattr(p, k) for k in names}, n: getattr(p, n) * 1.3})
+            assert scalar_accelerations(q, opt)(0.4, 0.7, 12.0, 5.0) != f(0.4, 0.7, 12.0, 5.0), n
+    tilted = accelerations(0.4, 0.7, 12.0, 5.0, Parameters(), ModelOptions(not opt.body_reaction_torque))
+    assert scalar_accelerations(Parameters(), opt)(0.4, 0.7, 12.0, 5.0) != tilted

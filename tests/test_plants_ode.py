@@ -2,13 +2,22 @@
 
 from __future__ import annotations
 
+import importlib.util
+from pathlib import Path
+
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
 from hybridbalance.disturbances import NoDisturbance, PulseDisturbance, StepDisturbance
-from hybridbalance.model import Parameters, dynamics
-from hybridbalance.plants.ode import ODEPlant
+from hybridbalance.model import ModelOptions, Parameters, dynamics, scalar_accelerations
+from hybridbalance.plants.ode import ODEPlant, rk4_steps
+
+_spec = importlib.util.spec_from_file_location(
+    "plant_step", Path(__file__).resolve().parents[1] / "benchmarks" / "plant_step.py"
+)
+plant_step = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(plant_step)
 
 X0 = np.array([0.0, 0.3, 0.1, -0.2])
 
@@ -160,3 +169,47 @@ def test_ode_plant_follows_its_options_and_parameters():
 
         ref = solve_ivp(f, (0.0, 0.02), x0, method="DOP853", rtol=1e-13, atol=1e-13).y[:, -1]
         np.testing.assert_allclose(x, ref, atol=1e-11)
+
+
+@pytest.mark.parametrize("opt", [ModelOptions(False), ModelOptions(True)])
+def test_rk4_steps_equal_the_textbook_loop_bit_for_bit(opt):
+    """rk4_steps (each stage written out per state) against the textbook RK4 looped over the states
+    on accelerations() (benchmarks/plant_step.py, the plant's loop before): identical floats after
+    several steps, for random states, torques, forces, widths and parameters."""
+    rng = np.random.default_rng(3)
+    for _ in range(10):
+        p = Parameters(m_h=rng.uniform(30, 90), L=rng.uniform(0.3, 0.5), J_p=rng.uniform(4, 9))
+        x, u, F, h = (
+            list(rng.normal(scale=0.8, size=4)),
+            rng.normal(scale=40),
+            rng.normal(scale=30),
+            10 ** rng.uniform(-4, -2),
+        )
+        ref = x
+        for _ in range(7):
+            ref = plant_step.textbook_rk4(ref, u, F, h, p, opt)
+        assert rk4_steps(scalar_accelerations(p, opt), x, u, F, h, 7) == ref
+    assert rk4_steps(scalar_accelerations(Parameters(), opt), [0.0, 0.3, 0.1, -0.2], 5.0, 0.0, 1e-3, 0) == [
+        0.0,
+        0.3,
+        0.1,
+        -0.2,
+    ]
+
+
+def test_plant_step_equals_the_textbook_loop_across_pulse_edges(params):
+    """make_step splits a sample at a pulse's edges and integrates each piece with the force at its
+    midpoint: the same floats as the textbook loop over the same pieces."""
+    dist = PulseDisturbance(magnitude=40.0, onset=0.013, duration=0.021)
+    plant = ODEPlant(params, max_substep=1e-3)
+    plant.reset(X0)
+    x, t = list(X0), 0.0
+    for _ in range(4):
+        state = plant.make_step(7.5, 0.02, dist)
+        cuts = [t] + sorted(b for b in dist.breakpoints() if t < b < t + 0.02) + [t + 0.02]
+        for a, b in zip(cuts[:-1], cuts[1:]):
+            n = max(1, int(np.ceil((b - a) / 1e-3 - 1e-9)))
+            for _ in range(n):
+                x = plant_step.textbook_rk4(x, 7.5, dist.force(0.5 * (a + b)), (b - a) / n, params, ModelOptions())
+        t += 0.02
+        assert state.tolist() == x

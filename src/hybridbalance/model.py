@@ -42,6 +42,7 @@ __all__ = [
     "ModelOptions",
     "mass_matrix",
     "accelerations",
+    "scalar_accelerations",
     "dynamics",
     "dynamics_vectorised",
     "casadi_dynamics",
@@ -172,6 +173,37 @@ def accelerations(
     yddot = (M22 * b1 - M12 * b2) / delta
     thetaddot = (-M12 * b1 + M11 * b2) / delta
     return yddot, thetaddot
+
+
+def scalar_accelerations(p: Parameters, options: ModelOptions = ModelOptions()) -> Callable:
+    """:func:`accelerations` for floats, as ``f(theta, thetadot, u, force) -> (yddot, thetaddot)``.
+
+    The terms that depend on ``p`` alone (``M11``, ``M22``, ``m_p L``, ``m_p g L``) are computed once;
+    every operation, and the order of each sum and product, is that of :func:`accelerations`, so the
+    two agree bit for bit (``tests/test_model.py``). The ODE plant's integration loop calls this about
+    ten thousand times per simulated second, where the attribute and property lookups of the
+    general form cost about three quarters of the step (``benchmarks/plant_step.py``).
+    """
+    sin, cos = math.sin, math.cos
+    m_p, L, r = p.m_p, p.L, p.r
+    M11 = m_p + 2.0 * p.m_w + 2.0 * p.J_w / r**2
+    M22 = p.J_p + m_p * L**2
+    m_p_L = m_p * L
+    m_p_g_L = m_p * p.g * L
+    reaction = options.body_reaction_torque
+
+    def f(theta: float, thetadot: float, u: float, force: float) -> tuple[float, float]:
+        s = sin(theta)
+        c = cos(theta)
+        M12 = m_p_L * c
+        delta = M11 * M22 - M12 * M12
+        b1 = 2.0 * u / r + m_p_L * s * thetadot * thetadot + force
+        b2 = m_p_g_L * s + force * L * c
+        if reaction:
+            b2 = b2 - 2.0 * u
+        return (M22 * b1 - M12 * b2) / delta, (-M12 * b1 + M11 * b2) / delta
+
+    return f
 
 
 def dynamics(

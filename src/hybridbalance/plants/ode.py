@@ -15,9 +15,38 @@ from typing import Any
 import numpy as np
 
 from hybridbalance.disturbances import Disturbance
-from hybridbalance.model import ModelOptions, Parameters, accelerations
+from hybridbalance.model import ModelOptions, Parameters, scalar_accelerations
 
-__all__ = ["ODEPlant"]
+__all__ = ["ODEPlant", "rk4_steps"]
+
+
+def rk4_steps(accelerations, x, u: float, F: float, h: float, n: int) -> list[float]:
+    """``n`` classical RK4 steps of width ``h`` of Eq. 33 from ``x = [y, theta, ydot, thetadot]``
+    under constant ``u`` and ``F``; ``accelerations`` is :func:`~hybridbalance.model.scalar_accelerations`.
+
+    Each stage is written out per state (``k = (ydot, thetadot, yddot, thetaddot)``) rather than
+    looped over four list entries: the same operations in the same order as the textbook form
+    ``x + h/6 (k1 + 2 k2 + 2 k3 + k4)``, which the tests compare bit for bit. The stages' positions
+    ``y`` are not formed: Eq. 33 does not depend on ``y``.
+    """
+    y, th, yd, thd = x
+    half = 0.5 * h
+    sixth = h / 6.0
+    for _ in range(n):
+        a1, b1 = accelerations(th, thd, u, F)
+        th2, yd2, thd2 = th + half * thd, yd + half * a1, thd + half * b1
+        a2, b2 = accelerations(th2, thd2, u, F)
+        th3, yd3, thd3 = th + half * thd2, yd + half * a2, thd + half * b2
+        a3, b3 = accelerations(th3, thd3, u, F)
+        th4, yd4, thd4 = th + h * thd3, yd + h * a3, thd + h * b3
+        a4, b4 = accelerations(th4, thd4, u, F)
+        y, th, yd, thd = (
+            y + sixth * (yd + 2.0 * yd2 + 2.0 * yd3 + yd4),
+            th + sixth * (thd + 2.0 * thd2 + 2.0 * thd3 + thd4),
+            yd + sixth * (a1 + 2.0 * a2 + 2.0 * a3 + a4),
+            thd + sixth * (b1 + 2.0 * b2 + 2.0 * b3 + b4),
+        )
+    return [y, th, yd, thd]
 
 
 @dataclass
@@ -42,31 +71,15 @@ class ODEPlant:
         self.t = float(t0)
         self._substeps = 0
 
-    def _f(self, x, u, F):
-        yddot, thetaddot = accelerations(x[1], x[3], u, F, self.params, self.options)
-        return (x[2], x[3], yddot, thetaddot)
-
-    def _rk4(self, x, u, F, h):
-        f = self._f
-        k1 = f(x, u, F)
-        x2 = [x[i] + 0.5 * h * k1[i] for i in range(4)]
-        k2 = f(x2, u, F)
-        x3 = [x[i] + 0.5 * h * k2[i] for i in range(4)]
-        k3 = f(x3, u, F)
-        x4 = [x[i] + h * k3[i] for i in range(4)]
-        k4 = f(x4, u, F)
-        return [x[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) for i in range(4)]
-
     def make_step(self, u: float, dt: float, disturbance: Disturbance) -> np.ndarray:
         t0, t1 = self.t, self.t + dt
         cuts = [t0] + sorted(b for b in disturbance.breakpoints() if t0 < b < t1) + [t1]
         x = self.state.tolist()
+        accelerations = scalar_accelerations(self.params, self.options)
         for a, b in zip(cuts[:-1], cuts[1:]):
             n = max(1, math.ceil((b - a) / self.max_substep - 1e-9))
-            h = (b - a) / n
             F = disturbance.force(0.5 * (a + b))  # piecewise constant on [a, b)
-            for _ in range(n):
-                x = self._rk4(x, u, F, h)
+            x = rk4_steps(accelerations, x, float(u), F, (b - a) / n, n)
             self._substeps += n
         self.state = np.array(x)
         self.t = t1

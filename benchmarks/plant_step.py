@@ -1,0 +1,109 @@
+"""The ODE plant's integration loop: the textbook RK4 on ``model.accelerations`` (the plant's loop
+until 2026-12-20) against ``plants.ode.rk4_steps`` on ``model.scalar_accelerations``, side by side
+in one process.
+
+    python benchmarks/plant_step.py [--repeats N]
+
+Each repeat integrates one 10 s run's worth of substeps (500 samples of 20 RK4 steps of 1 ms, the
+pipeline's 20 ms sample and ``max_substep``) from 45 deg with both loops, alternating which goes
+first, and checks that the two end states are equal bit for bit. Prints one JSON line per repeat
+and a summary line (median ratio and its spread). ``tests/test_plants_ode.py`` uses
+:func:`textbook_rk4` as the reference the plant's loop must equal.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import statistics
+import sys
+import time
+
+from hybridbalance.model import ModelOptions, Parameters, accelerations, scalar_accelerations
+from hybridbalance.plants.ode import rk4_steps
+
+SAMPLES = 500
+SUBSTEPS = 20
+H = 1e-3
+
+
+def textbook_rk4(x, u, F, h, p: Parameters, options: ModelOptions) -> list[float]:
+    """One classical RK4 step ``x + h/6 (k1 + 2 k2 + 2 k3 + k4)`` of Eq. 33, looped over the four
+    states, with :func:`~hybridbalance.model.accelerations` (the plant's form before rk4_steps)."""
+
+    def f(z):
+        yddot, thetaddot = accelerations(z[1], z[3], u, F, p, options)
+        return (z[2], z[3], yddot, thetaddot)
+
+    k1 = f(x)
+    x2 = [x[i] + 0.5 * h * k1[i] for i in range(4)]
+    k2 = f(x2)
+    x3 = [x[i] + 0.5 * h * k2[i] for i in range(4)]
+    k3 = f(x3)
+    x4 = [x[i] + h * k3[i] for i in range(4)]
+    k4 = f(x4)
+    return [x[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) for i in range(4)]
+
+
+def _baseline(x, p, options):
+    for k in range(SAMPLES):
+        u = 30.0 * math.sin(0.01 * k)
+        for _ in range(SUBSTEPS):
+            x = textbook_rk4(x, u, 0.0, H, p, options)
+    return x
+
+
+def _candidate(x, p, options):
+    for k in range(SAMPLES):
+        u = 30.0 * math.sin(0.01 * k)
+        x = rk4_steps(scalar_accelerations(p, options), x, u, 0.0, H, SUBSTEPS)  # as ODEPlant.make_step
+    return x
+
+
+def main(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
+    parser.add_argument("--repeats", type=int, default=7)
+    args = parser.parse_args(argv)
+    p, options = Parameters(), ModelOptions()
+    x0 = [0.0, math.radians(45.0), 0.0, 0.0]
+    ratios = []
+    for rep in range(args.repeats):
+        order = [("baseline", _baseline), ("candidate", _candidate)]
+        if rep % 2:
+            order.reverse()
+        times, ends = {}, {}
+        for name, fn in order:
+            t = time.perf_counter()
+            ends[name] = fn(list(x0), p, options)
+            times[name] = time.perf_counter() - t
+        if ends["baseline"] != ends["candidate"]:
+            print(json.dumps({"error": "end states differ", **ends}))
+            return 1
+        ratios.append(times["baseline"] / times["candidate"])
+        print(
+            json.dumps(
+                {
+                    "repeat": rep,
+                    "first": order[0][0],
+                    **{f"{k}_s": round(v, 4) for k, v in times.items()},
+                    "ratio": round(ratios[-1], 2),
+                }
+            )
+        )
+    print(
+        json.dumps(
+            {
+                "substeps_per_repeat": SAMPLES * SUBSTEPS,
+                "median_ratio": round(statistics.median(ratios), 2),
+                "min_ratio": round(min(ratios), 2),
+                "max_ratio": round(max(ratios), 2),
+                "bitwise_equal": True,
+            }
+        )
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
