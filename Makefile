@@ -101,7 +101,7 @@ mutation-ci: $(INSTALLED)
 
 mutation-group: $(INSTALLED)
 	rm -rf build/mutation/$(GROUP) && mkdir -p build/mutation/$(GROUP)
-	cp -r src tests config workflow Snakefile README.md build/mutation/$(GROUP)/
+	cp -r src tests config workflow benchmarks Snakefile README.md build/mutation/$(GROUP)/
 	# the tests find the external logs at <checkout>/../shared; the mutated checkout is build/mutants
 	mkdir -p build/mutation/$(GROUP)/build
 	if [ -d ../shared ]; then ln -s $(abspath ../shared) build/mutation/$(GROUP)/build/shared; fi
