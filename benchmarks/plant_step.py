@@ -1,14 +1,18 @@
-"""The ODE plant's integration loop: the textbook RK4 on ``model.accelerations`` (the plant's loop
-until 2026-12-20) against ``plants.ode.rk4_steps`` on ``model.scalar_accelerations``, side by side
-in one process.
+"""The ODE plant's integration loop: the textbook RK4 on the general form of Eq. 31 (the model's and
+the plant's code until 2026-12-20, kept here as :func:`textbook_accelerations` and
+:func:`textbook_rk4`) against ``plants.ode.rk4_steps`` on ``model.accelerations_function``, side by
+side in one process.
 
     python benchmarks/plant_step.py [--repeats N]
 
 Each repeat integrates one 10 s run's worth of substeps (500 samples of 20 RK4 steps of 1 ms, the
 pipeline's 20 ms sample and ``max_substep``) from 45 deg with both loops, alternating which goes
 first, and checks that the two end states are equal bit for bit. Prints one JSON line per repeat
-and a summary line (median ratio and its spread). ``tests/test_plants_ode.py`` uses
-:func:`textbook_rk4` as the reference the plant's loop must equal.
+and a summary line (median ratio and its spread).
+
+The two ``textbook_*`` functions are also the tests' reference (``tests/conftest.py``, fixture
+``plant_step``): the model's and the plant's code must equal them bit for bit, so change them only
+with the results of the pipeline.
 """
 
 from __future__ import annotations
@@ -20,7 +24,7 @@ import statistics
 import sys
 import time
 
-from hybridbalance.model import ModelOptions, Parameters, accelerations, scalar_accelerations
+from hybridbalance.model import ModelOptions, Parameters, accelerations_function
 from hybridbalance.plants.ode import rk4_steps
 
 SAMPLES = 500
@@ -28,12 +32,29 @@ SUBSTEPS = 20
 H = 1e-3
 
 
+def textbook_accelerations(theta, thetadot, u, force, p: Parameters, options: ModelOptions):
+    """Eq. 31 as ``model.accelerations`` wrote it until 2026-12-20 (with ``mass_matrix`` inline, floats)."""
+    s = math.sin(theta)
+    c = math.cos(theta)
+    M11 = p.m_p + 2.0 * p.m_w + 2.0 * p.J_w / p.r**2
+    M12 = p.m_p * p.L * math.cos(theta)
+    M22 = p.J_p + p.m_p * p.L**2
+    delta = M11 * M22 - M12 * M12
+    b1 = 2.0 * u / p.r + p.m_p * p.L * s * thetadot * thetadot + force
+    b2 = p.m_p * p.g * p.L * s + force * p.L * c
+    if options.body_reaction_torque:
+        b2 = b2 - 2.0 * u
+    yddot = (M22 * b1 - M12 * b2) / delta
+    thetaddot = (-M12 * b1 + M11 * b2) / delta
+    return yddot, thetaddot
+
+
 def textbook_rk4(x, u, F, h, p: Parameters, options: ModelOptions) -> list[float]:
     """One classical RK4 step ``x + h/6 (k1 + 2 k2 + 2 k3 + k4)`` of Eq. 33, looped over the four
-    states, with :func:`~hybridbalance.model.accelerations` (the plant's form before rk4_steps)."""
+    states, with :func:`textbook_accelerations` (the plant's step until 2026-12-20)."""
 
     def f(z):
-        yddot, thetaddot = accelerations(z[1], z[3], u, F, p, options)
+        yddot, thetaddot = textbook_accelerations(z[1], z[3], u, F, p, options)
         return (z[2], z[3], yddot, thetaddot)
 
     k1 = f(x)
@@ -57,7 +78,7 @@ def _baseline(x, p, options):
 def _candidate(x, p, options):
     for k in range(SAMPLES):
         u = 30.0 * math.sin(0.01 * k)
-        x = rk4_steps(scalar_accelerations(p, options), x, u, 0.0, H, SUBSTEPS)  # as ODEPlant.make_step
+        x = rk4_steps(accelerations_function(p, options), x, u, 0.0, H, SUBSTEPS)  # as ODEPlant.make_step
     return x
 
 

@@ -19,6 +19,19 @@ def params():
     return Parameters()
 
 
+@pytest.fixture(scope="session")
+def plant_step():
+    """``benchmarks/plant_step.py`` as a module: its ``textbook_accelerations`` and ``textbook_rk4`` are
+    the model's and the plant's code before 2026-12-20, the reference the tests hold the new code to
+    (bit for bit)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("plant_step", REPO / "benchmarks" / "plant_step.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
 @pytest.fixture
 def repo() -> Path:
     return REPO

@@ -11,6 +11,7 @@ from hybridbalance.model import (
     ModelOptions,
     Parameters,
     accelerations,
+    accelerations_function,
     casadi_dynamics,
     casadi_parametric_dynamics,
     centre_of_mass,
@@ -19,7 +20,6 @@ from hybridbalance.model import (
     linearise,
     mass_matrix,
     parameter_vector,
-    scalar_accelerations,
 )
 
 OPTIONS = [ModelOptions(False), ModelOptions(True)]
@@ -221,19 +221,34 @@ def test_single_precision_states_are_computed_in_double_precision(params):
 
 
 @pytest.mark.parametrize("opt", OPTIONS)
-def test_scalar_accelerations_equal_the_general_form_bit_for_bit(opt):
-    """The plant's float form against Eq. 31 as accelerations() writes it: identical floats (==, not
-    approx) for random states, torques, forces and parameter sets, so the closed loops built on it
-    are those of the general form to the last bit; each parameter moves the result."""
+def test_eq31_equals_its_form_before_2026_12_20_bit_for_bit(opt, plant_step):
+    """accelerations_function (and accelerations, which calls it) against Eq. 31 as the model wrote
+    it before (benchmarks/plant_step.py, textbook_accelerations: p's terms looked up on every call):
+    identical floats (==, not approx) for random states, torques, forces and parameter sets, so the
+    pipeline's results do not move; each parameter moves the result."""
     rng = np.random.default_rng(11)
     names = list(Parameters.__dataclass_fields__)
     for _ in range(8):
         p = Parameters(**{n: v * rng.uniform(0.5, 2.0) for n, v in Parameters().as_dict().items() if n in names})
-        f = scalar_accelerations(p, opt)
+        f = accelerations_function(p, opt)
         for theta, thetadot, u, force in rng.normal(scale=[1.0, 2.0, 40.0, 30.0], size=(25, 4)):
-            assert f(theta, thetadot, u, force) == accelerations(theta, thetadot, u, force, p, opt)
+            ref = plant_step.textbook_accelerations(theta, thetadot, u, force, p, opt)
+            assert f(theta, thetadot, u, force) == ref
+            assert accelerations(theta, thetadot, u, force, p, opt) == ref
         for n in names:
             q = Parameters(**{**{k: getattr(p, k) for k in names}, n: getattr(p, n) * 1.3})
-            assert scalar_accelerations(q, opt)(0.4, 0.7, 12.0, 5.0) != f(0.4, 0.7, 12.0, 5.0), n
-    tilted = accelerations(0.4, 0.7, 12.0, 5.0, Parameters(), ModelOptions(not opt.body_reaction_torque))
-    assert scalar_accelerations(Parameters(), opt)(0.4, 0.7, 12.0, 5.0) != tilted
+            assert accelerations_function(q, opt)(0.4, 0.7, 12.0, 5.0) != f(0.4, 0.7, 12.0, 5.0), n
+    other = plant_step.textbook_accelerations(
+        0.4, 0.7, 12.0, 5.0, Parameters(), ModelOptions(not opt.body_reaction_torque)
+    )
+    assert accelerations_function(Parameters(), opt)(0.4, 0.7, 12.0, 5.0) != other
+
+
+def test_mass_matrix_entries(params):
+    """Eqs. 28 and 30 written out: M11 = m_p + 2 m_w + 2 J_w / r^2, M12 = m_p L cos(theta),
+    M22 = J_p + m_p L^2."""
+    p = params
+    M11, M12, M22 = mass_matrix(0.3, p)
+    assert M11 == pytest.approx(53.0 + 4.0 + 2 * 0.0262 / 0.162**2, rel=1e-15)
+    assert M12 == pytest.approx(53.0 * 0.38 * math.cos(0.3), rel=1e-15)
+    assert M22 == pytest.approx(6.64 + 53.0 * 0.38**2, rel=1e-15)

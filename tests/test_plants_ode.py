@@ -2,22 +2,13 @@
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
 from hybridbalance.disturbances import NoDisturbance, PulseDisturbance, StepDisturbance
-from hybridbalance.model import ModelOptions, Parameters, dynamics, scalar_accelerations
+from hybridbalance.model import ModelOptions, Parameters, accelerations_function, dynamics
 from hybridbalance.plants.ode import ODEPlant, rk4_steps
-
-_spec = importlib.util.spec_from_file_location(
-    "plant_step", Path(__file__).resolve().parents[1] / "benchmarks" / "plant_step.py"
-)
-plant_step = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(plant_step)
 
 X0 = np.array([0.0, 0.3, 0.1, -0.2])
 
@@ -172,7 +163,7 @@ def test_ode_plant_follows_its_options_and_parameters():
 
 
 @pytest.mark.parametrize("opt", [ModelOptions(False), ModelOptions(True)])
-def test_rk4_steps_equal_the_textbook_loop_bit_for_bit(opt):
+def test_rk4_steps_equal_the_textbook_loop_bit_for_bit(opt, plant_step):
     """rk4_steps (each stage written out per state) against the textbook RK4 looped over the states
     on accelerations() (benchmarks/plant_step.py, the plant's loop before): identical floats after
     several steps, for random states, torques, forces, widths and parameters."""
@@ -188,8 +179,18 @@ def test_rk4_steps_equal_the_textbook_loop_bit_for_bit(opt):
         ref = x
         for _ in range(7):
             ref = plant_step.textbook_rk4(ref, u, F, h, p, opt)
-        assert rk4_steps(scalar_accelerations(p, opt), x, u, F, h, 7) == ref
-    assert rk4_steps(scalar_accelerations(Parameters(), opt), [0.0, 0.3, 0.1, -0.2], 5.0, 0.0, 1e-3, 0) == [
+        assert rk4_steps(accelerations_function(p, opt), x, u, F, h, 7) == ref
+    # From zero positions, step by step: an increment's last bit is not lost in adding it to an O(1)
+    # state, so a reordered sum (2 (k2 + k3) for 2 k2 + 2 k3, h (...) / 6 for h/6 (...)) shows.
+    for _ in range(100):
+        p = Parameters(m_h=rng.uniform(30, 90), L=rng.uniform(0.3, 0.5), J_p=rng.uniform(4, 9))
+        x, f = [0.0, 0.0, *rng.normal(scale=0.8, size=2)], accelerations_function(p, opt)
+        u, F, h = rng.normal(scale=40), rng.normal(scale=30), 10 ** rng.uniform(-4, -2)
+        for _ in range(3):
+            ref = plant_step.textbook_rk4(x, u, F, h, p, opt)
+            assert rk4_steps(f, x, u, F, h, 1) == ref
+            x = ref
+    assert rk4_steps(accelerations_function(Parameters(), opt), [0.0, 0.3, 0.1, -0.2], 5.0, 0.0, 1e-3, 0) == [
         0.0,
         0.3,
         0.1,
@@ -197,7 +198,7 @@ def test_rk4_steps_equal_the_textbook_loop_bit_for_bit(opt):
     ]
 
 
-def test_plant_step_equals_the_textbook_loop_across_pulse_edges(params):
+def test_plant_step_equals_the_textbook_loop_across_pulse_edges(params, plant_step):
     """make_step splits a sample at a pulse's edges and integrates each piece with the force at its
     midpoint: the same floats as the textbook loop over the same pieces."""
     dist = PulseDisturbance(magnitude=40.0, onset=0.013, duration=0.021)

@@ -1,9 +1,11 @@
 """Reduced-order wheelchair-occupant model (paper Sect. 2, Eqs. 1-33).
 
-The dynamics are written **once**, in :func:`accelerations`, against an injected
-``sin``/``cos`` pair, so the same expression serves
+The dynamics are written **once**, in :func:`accelerations_function` (which
+:func:`accelerations` calls), against an injected ``sin``/``cos`` pair, so the same
+expression serves
 
-* the plant (scalar ``math`` functions, fast inside the integrator),
+* the plant (scalar ``math`` functions; the function of one parameter set is made once per
+  sample, :func:`hybridbalance.plants.ode.rk4_steps`),
 * vectorised analyses (``numpy`` arrays), and
 * the NMPC prediction model (CasADi ``SX``/``MX`` symbols, :func:`casadi_dynamics`).
 
@@ -42,7 +44,7 @@ __all__ = [
     "ModelOptions",
     "mass_matrix",
     "accelerations",
-    "scalar_accelerations",
+    "accelerations_function",
     "dynamics",
     "dynamics_vectorised",
     "casadi_dynamics",
@@ -122,12 +124,48 @@ class ModelOptions:
     ``False`` is the paper's Eqs. 28/31, where the torque acts on the wheels only."""
 
 
+def _constant_terms(p: Parameters):
+    """``(M11, M22, m_p L)``: the entries of the mass matrix (Eqs. 28 and 30) that do not depend on
+    ``theta``, and the factor of ``cos(theta)`` in ``M12``."""
+    m_p = p.m_p
+    return m_p + 2.0 * p.m_w + 2.0 * p.J_w / p.r**2, p.J_p + m_p * p.L**2, m_p * p.L
+
+
 def mass_matrix(theta, p: Parameters, cos: Callable = math.cos):
     """Entries ``(M11, M12, M22)`` of the reduced mass matrix, Eqs. 28 and 30."""
-    M11 = p.m_p + 2.0 * p.m_w + 2.0 * p.J_w / p.r**2
-    M12 = p.m_p * p.L * cos(theta)
-    M22 = p.J_p + p.m_p * p.L**2
-    return M11, M12, M22
+    M11, M22, m_p_L = _constant_terms(p)
+    return M11, m_p_L * cos(theta), M22
+
+
+def accelerations_function(
+    p: Parameters, options: ModelOptions = ModelOptions(), sin: Callable = math.sin, cos: Callable = math.cos
+) -> Callable:
+    """Eq. 31 for one parameter set: ``f(theta, thetadot, u, force) -> (yddot, thetaddot)``.
+
+    The terms of ``p`` alone (``M11``, ``M22``, ``m_p L``, ``m_p g L``) are computed once, when ``f``
+    is made; :func:`accelerations` makes ``f`` and calls it once. The ODE plant makes it once per
+    sample and calls it four times per RK4 substep (4,000 times per simulated second), where the
+    general form's attribute and property lookups on every call were a large part of the step
+    (``benchmarks/plant_step.py``). ``sin``, ``cos`` and the arguments of ``f`` as in
+    :func:`accelerations`.
+    """
+    M11, M22, m_p_L = _constant_terms(p)
+    m_p_g_L = p.m_p * p.g * p.L
+    L, r = p.L, p.r
+    reaction = options.body_reaction_torque
+
+    def f(theta, thetadot, u, force):
+        s = sin(theta)
+        c = cos(theta)
+        M12 = m_p_L * c
+        delta = M11 * M22 - M12 * M12
+        b1 = 2.0 * u / r + m_p_L * s * thetadot * thetadot + force
+        b2 = m_p_g_L * s + force * L * c
+        if reaction:
+            b2 = b2 - 2.0 * u
+        return (M22 * b1 - M12 * b2) / delta, (-M12 * b1 + M11 * b2) / delta
+
+    return f
 
 
 def accelerations(
@@ -161,49 +199,10 @@ def accelerations(
 
         b1 = 2u/r + m_p L sin(theta) thetadot^2 + F
         b2 = m_p g L sin(theta) + F L cos(theta) [- 2u if body_reaction_torque]
+
+    Written once, in :func:`accelerations_function`.
     """
-    s = sin(theta)
-    c = cos(theta)
-    M11, M12, M22 = mass_matrix(theta, p, cos)
-    delta = M11 * M22 - M12 * M12
-    b1 = 2.0 * u / p.r + p.m_p * p.L * s * thetadot * thetadot + force
-    b2 = p.m_p * p.g * p.L * s + force * p.L * c
-    if options.body_reaction_torque:
-        b2 = b2 - 2.0 * u
-    yddot = (M22 * b1 - M12 * b2) / delta
-    thetaddot = (-M12 * b1 + M11 * b2) / delta
-    return yddot, thetaddot
-
-
-def scalar_accelerations(p: Parameters, options: ModelOptions = ModelOptions()) -> Callable:
-    """:func:`accelerations` for floats, as ``f(theta, thetadot, u, force) -> (yddot, thetaddot)``.
-
-    The terms that depend on ``p`` alone (``M11``, ``M22``, ``m_p L``, ``m_p g L``) are computed once;
-    every operation, and the order of each sum and product, is that of :func:`accelerations`, so the
-    two agree bit for bit (``tests/test_model.py``). The ODE plant's integration loop calls this about
-    ten thousand times per simulated second, where the attribute and property lookups of the
-    general form cost about three quarters of the step (``benchmarks/plant_step.py``).
-    """
-    sin, cos = math.sin, math.cos
-    m_p, L, r = p.m_p, p.L, p.r
-    M11 = m_p + 2.0 * p.m_w + 2.0 * p.J_w / r**2
-    M22 = p.J_p + m_p * L**2
-    m_p_L = m_p * L
-    m_p_g_L = m_p * p.g * L
-    reaction = options.body_reaction_torque
-
-    def f(theta: float, thetadot: float, u: float, force: float) -> tuple[float, float]:
-        s = sin(theta)
-        c = cos(theta)
-        M12 = m_p_L * c
-        delta = M11 * M22 - M12 * M12
-        b1 = 2.0 * u / r + m_p_L * s * thetadot * thetadot + force
-        b2 = m_p_g_L * s + force * L * c
-        if reaction:
-            b2 = b2 - 2.0 * u
-        return (M22 * b1 - M12 * b2) / delta, (-M12 * b1 + M11 * b2) / delta
-
-    return f
+    return accelerations_function(p, options, sin, cos)(theta, thetadot, u, force)
 
 
 def dynamics(

@@ -15,31 +15,33 @@ from typing import Any
 import numpy as np
 
 from hybridbalance.disturbances import Disturbance
-from hybridbalance.model import ModelOptions, Parameters, scalar_accelerations
+from hybridbalance.model import ModelOptions, Parameters, accelerations_function
 
 __all__ = ["ODEPlant", "rk4_steps"]
 
 
-def rk4_steps(accelerations, x, u: float, F: float, h: float, n: int) -> list[float]:
+def rk4_steps(acc, x, u: float, F: float, h: float, n: int) -> list[float]:
     """``n`` classical RK4 steps of width ``h`` of Eq. 33 from ``x = [y, theta, ydot, thetadot]``
-    under constant ``u`` and ``F``; ``accelerations`` is :func:`~hybridbalance.model.scalar_accelerations`.
+    under constant ``u`` and ``F`` (floats); ``acc`` is the function
+    :func:`~hybridbalance.model.accelerations_function` returns for the plant's parameters.
 
     Each stage is written out per state (``k = (ydot, thetadot, yddot, thetaddot)``) rather than
     looped over four list entries: the same operations in the same order as the textbook form
-    ``x + h/6 (k1 + 2 k2 + 2 k3 + k4)``, which the tests compare bit for bit. The stages' positions
+    ``x + h/6 (k1 + 2 k2 + 2 k3 + k4)``, which the tests compare bit for bit (for double-precision
+    inputs: ``make_step`` passes ``u`` and ``F`` as Python floats). The stages' positions
     ``y`` are not formed: Eq. 33 does not depend on ``y``.
     """
     y, th, yd, thd = x
     half = 0.5 * h
     sixth = h / 6.0
     for _ in range(n):
-        a1, b1 = accelerations(th, thd, u, F)
+        a1, b1 = acc(th, thd, u, F)
         th2, yd2, thd2 = th + half * thd, yd + half * a1, thd + half * b1
-        a2, b2 = accelerations(th2, thd2, u, F)
+        a2, b2 = acc(th2, thd2, u, F)
         th3, yd3, thd3 = th + half * thd2, yd + half * a2, thd + half * b2
-        a3, b3 = accelerations(th3, thd3, u, F)
+        a3, b3 = acc(th3, thd3, u, F)
         th4, yd4, thd4 = th + h * thd3, yd + h * a3, thd + h * b3
-        a4, b4 = accelerations(th4, thd4, u, F)
+        a4, b4 = acc(th4, thd4, u, F)
         y, th, yd, thd = (
             y + sixth * (yd + 2.0 * yd2 + 2.0 * yd3 + yd4),
             th + sixth * (thd + 2.0 * thd2 + 2.0 * thd3 + thd4),
@@ -75,11 +77,11 @@ class ODEPlant:
         t0, t1 = self.t, self.t + dt
         cuts = [t0] + sorted(b for b in disturbance.breakpoints() if t0 < b < t1) + [t1]
         x = self.state.tolist()
-        accelerations = scalar_accelerations(self.params, self.options)
+        acc = accelerations_function(self.params, self.options)
         for a, b in zip(cuts[:-1], cuts[1:]):
             n = max(1, math.ceil((b - a) / self.max_substep - 1e-9))
-            F = disturbance.force(0.5 * (a + b))  # piecewise constant on [a, b)
-            x = rk4_steps(accelerations, x, float(u), F, (b - a) / n, n)
+            F = float(disturbance.force(0.5 * (a + b)))  # piecewise constant on [a, b)
+            x = rk4_steps(acc, x, float(u), F, (b - a) / n, n)
             self._substeps += n
         self.state = np.array(x)
         self.t = t1
