@@ -165,8 +165,9 @@ def test_ode_plant_follows_its_options_and_parameters():
 @pytest.mark.parametrize("opt", [ModelOptions(False), ModelOptions(True)])
 def test_rk4_steps_equal_the_textbook_loop_bit_for_bit(opt, plant_step):
     """rk4_steps (each stage written out per state) against the textbook RK4 looped over the states
-    on accelerations() (benchmarks/plant_step.py, the plant's loop before): identical floats after
-    several steps, for random states, torques, forces, widths and parameters."""
+    on textbook_accelerations (benchmarks/plant_step.py: the model's and the plant's code before
+    2026-12-20): identical floats after several steps, for random states, torques, forces, widths and
+    parameters."""
     rng = np.random.default_rng(3)
     for _ in range(10):
         p = Parameters(m_h=rng.uniform(30, 90), L=rng.uniform(0.3, 0.5), J_p=rng.uniform(4, 9))
@@ -214,3 +215,25 @@ def test_plant_step_equals_the_textbook_loop_across_pulse_edges(params, plant_st
                 x = plant_step.textbook_rk4(x, 7.5, dist.force(0.5 * (a + b)), (b - a) / n, params, ModelOptions())
         t += 0.02
         assert state.tolist() == x
+
+
+def test_plant_step_computes_in_double_precision_whatever_the_input_types(params):
+    """A float32 torque is taken as a double, and a float32 force does not pull a double torque into
+    float32 arithmetic: the same floats as with Python floats (the textbook loop followed NumPy's
+    promotion into float32 in both cases)."""
+    dist = PulseDisturbance(magnitude=np.float32(40.1), onset=0.0, duration=1.0)
+    ref_dist = PulseDisturbance(magnitude=float(np.float32(40.1)), onset=0.0, duration=1.0)
+    states = []
+    for u, d in [
+        (np.float32(7.3), ref_dist),
+        (np.float64(7.3), dist),
+        (float(np.float32(7.3)), ref_dist),
+        (7.3, ref_dist),
+    ]:
+        plant = ODEPlant(params)
+        plant.reset(X0)
+        for _ in range(3):
+            plant.make_step(u, 0.02, d)
+        assert plant.state.dtype == np.float64
+        states.append(plant.state.tolist())
+    assert states[0] == states[2] and states[1] == states[3] and states[0] != states[3]

@@ -4,8 +4,8 @@ The dynamics are written **once**, in :func:`accelerations_function` (which
 :func:`accelerations` calls), against an injected ``sin``/``cos`` pair, so the same
 expression serves
 
-* the plant (scalar ``math`` functions; the function of one parameter set is made once per
-  sample, :func:`hybridbalance.plants.ode.rk4_steps`),
+* the plant (scalar ``math`` functions; ``ODEPlant.make_step`` makes the function of its
+  parameter set once per sample, :mod:`hybridbalance.plants.ode`),
 * vectorised analyses (``numpy`` arrays), and
 * the NMPC prediction model (CasADi ``SX``/``MX`` symbols, :func:`casadi_dynamics`).
 
