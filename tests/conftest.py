@@ -19,17 +19,23 @@ def params():
     return Parameters()
 
 
+def load_file(relpath: str):
+    """A script of the repository that is not in the package (``benchmarks/``, ``tests/mutation/``),
+    loaded as a module named by its stem; ``relpath`` from the repository root."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(Path(relpath).stem, REPO / relpath)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
 @pytest.fixture(scope="session")
 def plant_step():
     """``benchmarks/plant_step.py`` as a module: its ``textbook_accelerations`` and ``textbook_rk4`` are
     the model's and the plant's code before 2026-12-20, the reference the tests hold the new code to
     (bit for bit)."""
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("plant_step", REPO / "benchmarks" / "plant_step.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_file("benchmarks/plant_step.py")
 
 
 @pytest.fixture

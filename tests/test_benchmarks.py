@@ -3,18 +3,11 @@ nmpc_structure.py's Gauss-Newton Hessian."""
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
 import casadi  # noqa: F401  (a required dependency: a broken install fails, never skips)
+from conftest import REPO, load_file
 
-_PATH = Path(__file__).resolve().parents[1] / "benchmarks" / "nmpc_speed.py"
-_spec = importlib.util.spec_from_file_location("nmpc_speed", _PATH)
-bench = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(bench)
-_spec = importlib.util.spec_from_file_location("nmpc_structure", _PATH.with_name("nmpc_structure.py"))
-structure = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(structure)
+bench = load_file("benchmarks/nmpc_speed.py")
+structure = load_file("benchmarks/nmpc_structure.py")
 
 
 def test_gauss_newton_hess_lag_is_the_cost_hessian_alone():
@@ -124,10 +117,8 @@ def test_the_pipeline_default_is_among_the_benchmarked_configurations():
 def test_the_readmes_solve_time_table_is_the_rendering_of_the_committed_benchmark_run():
     """The README's NMPC tables are generated (benchmarks/readme_performance.py) from the committed
     JSON lines of benchmark runs, never typed: a hand edit of either fails here."""
-    spec = importlib.util.spec_from_file_location("readme_performance", _PATH.with_name("readme_performance.py"))
-    rp = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(rp)
-    readme = (_PATH.parents[1] / "README.md").read_text()
+    rp = load_file("benchmarks/readme_performance.py")
+    readme = (REPO / "README.md").read_text()
     assert rp.rendered(readme) == readme
     info, rows, summaries, _ = rp.read(rp.RESULTS)
     assert info["command"].startswith("python benchmarks/nmpc_speed.py") and "--quick" not in info["command"]
@@ -139,9 +130,7 @@ def test_the_structure_table_is_a_full_run_with_every_configuration_at_both_angl
     """benchmarks/results/nmpc_structure.jsonl is a run of nmpc_structure.py (not a subset): the
     controller's default as the reference, its Gauss-Newton variant and every lifted configuration
     at 45 and 35 deg, as a row or as the error that stopped it."""
-    spec = importlib.util.spec_from_file_location("readme_performance", _PATH.with_name("readme_performance.py"))
-    rp = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(rp)
+    rp = load_file("benchmarks/readme_performance.py")
     info, rows, _, errors = rp.read(rp.STRUCTURE_RESULTS)
     assert info["command"].startswith("python benchmarks/nmpc_structure.py")
     names = ["compact_sqp_qrqp (controller default)", "compact_sqp_qrqp_gauss_newton"]
@@ -155,10 +144,8 @@ def test_the_structure_table_is_a_full_run_with_every_configuration_at_both_angl
 
 def test_readme_performance_names_the_stale_block(tmp_path, capsys):
     """--check fails on a README whose structure block was edited by hand, and says which block."""
-    spec = importlib.util.spec_from_file_location("readme_performance", _PATH.with_name("readme_performance.py"))
-    rp = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(rp)
-    readme = rp.rendered((_PATH.parents[1] / "README.md").read_text())
+    rp = load_file("benchmarks/readme_performance.py")
+    readme = rp.rendered((REPO / "README.md").read_text())
     path = tmp_path / "README.md"
     path.write_text(readme)
     assert rp.main(["--readme", str(path), "--check"]) == 0

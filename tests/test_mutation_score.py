@@ -2,15 +2,12 @@
 
 from __future__ import annotations
 
-import importlib.util
 import tomllib
 
 import pytest
-from conftest import REPO
+from conftest import REPO, load_file
 
-spec = importlib.util.spec_from_file_location("mutation_score", REPO / "tests/mutation/score.py")
-score = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(score)
+score = load_file("tests/mutation/score.py")
 
 
 def test_ci_config_narrows_only_the_subset_keys(capsys):
