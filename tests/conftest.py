@@ -38,6 +38,14 @@ def plant_step():
     return load_file("benchmarks/plant_step.py")
 
 
+@pytest.fixture(scope="session")
+def contact_step():
+    """``benchmarks/contact_step.py`` as a module: its ``textbook_make_step`` is the contact plant's
+    substep loop through pymunk's public API (the plant's code before 2026-12-20), the reference
+    the tests hold the plant to (bit for bit)."""
+    return load_file("benchmarks/contact_step.py")
+
+
 @pytest.fixture
 def repo() -> Path:
     return REPO

@@ -154,3 +154,23 @@ def test_readme_performance_names_the_stale_block(tmp_path, capsys):
     assert rp.main(["--readme", str(path), "--check"]) == 1
     err = capsys.readouterr().err
     assert "nmpc_structure" in err and "nmpc_speed" not in err
+
+
+def test_the_plant_loop_benchmarks_check_their_loops_bit_for_bit(capsys):
+    """plant_step.py and contact_step.py: one repeat each runs both loops, finds them equal and says
+    so in the summary line; a loop that differs makes the script exit 1 with the two results."""
+    import json
+
+    for path in ("benchmarks/plant_step.py", "benchmarks/contact_step.py"):
+        module = load_file(path)
+        assert module.main(["--repeats", "1"]) == 0, path
+        summary = json.loads(capsys.readouterr().out.splitlines()[-1])
+        assert summary["bitwise_equal"] is True and summary["median_ratio"] > 0, path
+    contact = load_file("benchmarks/contact_step.py")
+
+    def off_by_a_hair(plant, u, dt, d):  # a candidate that is not the same loop
+        return plant.make_step(u * (1.0 + 1e-15), dt, d)
+
+    contact.candidate_step = off_by_a_hair
+    assert contact.main(["--repeats", "1"]) == 1
+    assert "the loops differ" in capsys.readouterr().out

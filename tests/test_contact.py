@@ -392,3 +392,55 @@ def test_max_motor_speed_is_the_largest_relative_wheel_speed_of_any_substep():
         speeds.append(abs(plant.wheel.angular_velocity - plant.body.angular_velocity))
     assert plant.statistics()["max_motor_speed"] == max(speeds)
     assert max(speeds) > speeds[0]
+
+
+# -- the substep loop in C calls equals the loop through pymunk's public API ------------------
+
+
+def _contact_run(step, mu, x0, torques, disturbance, dt=0.02, **kwargs):
+    plant = ContactPlant(P, mu, **kwargs)
+    plant.reset(x0)
+    states = [step(plant, u, dt, disturbance) for u in torques]
+    return states, plant.statistics(), plant.step_info(), plant.mechanical_energy(), plant.slip_distance()
+
+
+@pytest.mark.parametrize("mu", [0.05, 0.2, 1.0])
+def test_make_step_equals_the_public_api_loop_bit_for_bit(mu, contact_step):
+    """ContactPlant.make_step calls Chipmunk's C functions directly; the loop through pymunk's
+    properties and Space.step (benchmarks/contact_step.py, the plant's code before 2026-12-20) gives
+    the same states, statistics and diagnostics to the bit: slipping and rolling substeps, a pulse
+    whose edges split samples (three segments in one sample: a 5 ms pulse inside it), saturated and
+    sign-changing torques."""
+    from hybridbalance.disturbances import PulseDisturbance
+
+    torques = [80.0 * math.sin(0.3 * k) for k in range(40)] + [-80.0] * 5 + [3.0] * 15
+    pulse = PulseDisturbance(60.0, 0.2135, 0.005)
+
+    def new(plant, u, dt, d):
+        return plant.make_step(u, dt, d)
+
+    ref = _contact_run(contact_step.textbook_make_step, mu, [0.1, 0.2, -0.3, 0.5], torques, pulse)
+    got = _contact_run(new, mu, [0.1, 0.2, -0.3, 0.5], torques, pulse)
+    assert all(np.array_equal(a, b) for a, b in zip(ref[0], got[0]))
+    assert ref[1:] == got[1:]
+    st = got[1]
+    assert st["substeps"] == 60 * 20 + 1  # 13.5 + 5 + 1.5 ms: 14 + 5 + 2 substeps in the pulse's sample
+    assert 0 < st["slip_substeps"] < st["substeps"]  # both branches of the slip bookkeeping ran
+
+
+def test_make_step_equals_the_public_api_loop_for_uneven_substeps(contact_step):
+    """Samples that do not divide into whole substeps (7 ms with at most 0.8 ms: nine of 0.78 ms) and a
+    smaller slip threshold: still the same to the bit."""
+    torques = [25.0 * math.cos(0.5 * k) for k in range(30)]
+    kw = {"max_substep": 8e-4, "slip_threshold": 1e-5}
+
+    def new(plant, u, dt, d):
+        return plant.make_step(u, dt, d)
+
+    ref = _contact_run(
+        contact_step.textbook_make_step, 0.1, [0.0, -0.1, 0.2, 0.0], torques, StepDisturbance(-20.0, 0.05), 7e-3, **kw
+    )
+    got = _contact_run(new, 0.1, [0.0, -0.1, 0.2, 0.0], torques, StepDisturbance(-20.0, 0.05), 7e-3, **kw)
+    assert all(np.array_equal(a, b) for a, b in zip(ref[0], got[0]))
+    assert ref[1:] == got[1:]
+    assert got[1]["substeps"] == 30 * 9 + 1

@@ -36,6 +36,18 @@ Notes
   ``Space.step``, so motor torques and the disturbance are re-applied before each substep.
 * The motor reaction torque on the body is physical and always present here; the paper's
   reduced model omits it (``ModelOptions.body_reaction_torque``).
+* **Substeps in C calls.** A substep is a few microseconds of Chipmunk; through pymunk's
+  properties and ``Space.step`` (which also runs Python bookkeeping for bodies, shapes and
+  callbacks added or removed during a step) it was about three times that. ``make_step`` calls
+  the C functions those wrap (``cpBodySetTorque``, ``cpBodySetForce``, ``cpSpaceStep``,
+  ``cpBodyGetVelocity``, ``cpBodyGetAngularVelocity``) with the same arguments in the same
+  order, so the states are equal bit for bit (``benchmarks/contact_step.py`` keeps the loop
+  through pymunk's public API; the tests compare the two with ``==``). This uses pymunk's
+  private ``_body``/``_space`` handles and ``pymunk._chipmunk_cffi.lib`` (pymunk is pinned in
+  ``environment.lock``; the tests fail if an upgrade changes what they wrap). ``Space.step``'s
+  bookkeeping has nothing to do here: nothing is added, removed or called back during a run.
+  Its one check, that dynamic bodies have a positive, finite mass and moment, is
+  :class:`~hybridbalance.model.Parameters`' own.
 """
 
 from __future__ import annotations
@@ -46,6 +58,7 @@ from typing import Any
 
 import numpy as np
 import pymunk
+from pymunk._chipmunk_cffi import lib as _cp
 
 from hybridbalance.disturbances import Disturbance
 from hybridbalance.model import ModelOptions, Parameters
@@ -209,27 +222,42 @@ class ContactPlant:
         cuts = [t0] + sorted(b for b in disturbance.breakpoints() if t0 < b < t1) + [t1]
         tau = 2.0 * float(u)
         thr = self.settings.slip_threshold
-        wheel, body, space = self.wheel, self.body, self.space
+        r = self.params.r
+        # Chipmunk's C functions, called as pymunk's setters, getters and Space.step call them
+        # (see "Substeps in C calls" in the module docstring)
+        wheel_c, body_c, space_c = self.wheel._body, self.body._body, self.space._space
+        set_torque, set_force, space_step = _cp.cpBodySetTorque, _cp.cpBodySetForce, _cp.cpSpaceStep
+        velocity, angular_velocity = _cp.cpBodyGetVelocity, _cp.cpBodyGetAngularVelocity
+        max_slip, max_motor, slip_substeps, slip_time = (
+            self._max_slip,
+            self._max_motor_speed,
+            self._slip_substeps,
+            self._slip_time,
+        )
         for a, b in zip(cuts[:-1], cuts[1:]):
             n = max(1, math.ceil((b - a) / self.settings.max_substep - 1e-9))
             h = (b - a) / n
             F = float(disturbance.force(0.5 * (a + b)))
+            force = (F, 0.0)  # world frame, at the centre of gravity
             for _ in range(n):
-                # pymunk clears force and torque after each step: apply them every substep
-                wheel.torque = -tau
-                body.torque = tau
-                body.force = (F, 0.0)  # world frame, at the centre of gravity
-                space.step(h)
-                s = abs(self.slip_speed())
-                if s > self._max_slip:
-                    self._max_slip = s
+                # Chipmunk clears force and torque after each step: apply them every substep
+                set_torque(wheel_c, -tau)
+                set_torque(body_c, tau)
+                set_force(body_c, force)
+                space_step(space_c, h)
+                w_wheel = angular_velocity(wheel_c)
+                s = abs(velocity(wheel_c).x + w_wheel * r)  # slip_speed()
+                if s > max_slip:
+                    max_slip = s
                 if s > thr:
-                    self._slip_substeps += 1
-                    self._slip_time += h
-                w = abs(wheel.angular_velocity - body.angular_velocity)
-                if w > self._max_motor_speed:
-                    self._max_motor_speed = w
+                    slip_substeps += 1
+                    slip_time += h
+                w = abs(w_wheel - angular_velocity(body_c))
+                if w > max_motor:
+                    max_motor = w
             self._substeps += n
+        self._max_slip, self._max_motor_speed = max_slip, max_motor
+        self._slip_substeps, self._slip_time = slip_substeps, slip_time
         self._contact_forces(h)
         self.t = t1
         self.state = self._read_state()

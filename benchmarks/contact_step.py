@@ -1,0 +1,140 @@
+"""The contact plant's substep loop: through pymunk's public API (the plant's code until 2026-12-20,
+kept here as :func:`textbook_make_step`) against ``ContactPlant.make_step``, which calls the C
+functions that API wraps, side by side in one process.
+
+    python benchmarks/contact_step.py [--repeats N]
+
+Each repeat runs one Monte-Carlo run's worth of samples (300 samples of 20 ms, 6 s, the
+Monte-Carlo study's duration; 1 ms substeps) from 10 deg with both loops on two fresh plants,
+alternating which goes first, under the saturated LQR at friction 0.2 (the wheel slips in some of
+the substeps) and an 80 N pulse from 1.01 to 1.11 s, and checks that the two end states, the plants' statistics and last
+diagnostics are equal bit for bit. Prints one JSON line per repeat and a summary line (median ratio
+and its spread).
+
+:func:`textbook_make_step` is also the tests' reference (``tests/conftest.py``, fixture
+``contact_step``): the plant must equal it bit for bit, so change it only with the results of the
+pipeline.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import statistics
+import sys
+import time
+
+import numpy as np
+
+from hybridbalance.controllers.base import saturate
+from hybridbalance.controllers.lqr import lqr_gain
+from hybridbalance.disturbances import make_disturbance
+from hybridbalance.model import Parameters
+from hybridbalance.plants.contact import ContactPlant
+
+SAMPLES = 300
+DT = 0.02
+
+
+def textbook_make_step(plant: ContactPlant, u: float, dt: float, disturbance) -> np.ndarray:
+    """``ContactPlant.make_step`` as it was until 2026-12-20: pymunk's properties and ``Space.step``."""
+    t0, t1 = plant.t, plant.t + dt
+    cuts = [t0] + sorted(b for b in disturbance.breakpoints() if t0 < b < t1) + [t1]
+    tau = 2.0 * float(u)
+    thr = plant.settings.slip_threshold
+    wheel, body, space = plant.wheel, plant.body, plant.space
+    for a, b in zip(cuts[:-1], cuts[1:]):
+        n = max(1, math.ceil((b - a) / plant.settings.max_substep - 1e-9))
+        h = (b - a) / n
+        F = float(disturbance.force(0.5 * (a + b)))
+        for _ in range(n):
+            wheel.torque = -tau
+            body.torque = tau
+            body.force = (F, 0.0)
+            space.step(h)
+            s = abs(plant.slip_speed())
+            if s > plant._max_slip:
+                plant._max_slip = s
+            if s > thr:
+                plant._slip_substeps += 1
+                plant._slip_time += h
+            w = abs(wheel.angular_velocity - body.angular_velocity)
+            if w > plant._max_motor_speed:
+                plant._max_motor_speed = w
+        plant._substeps += n
+    plant._contact_forces(h)
+    plant.t = t1
+    plant.state = plant._read_state()
+    return plant.state.copy()
+
+
+def run(step, mu: float = 0.2, samples: int = SAMPLES) -> tuple[np.ndarray, dict, dict]:
+    """``samples`` samples of ``step(plant, u, dt, disturbance)`` on a fresh plant from 10 deg under
+    the saturated LQR ``sat(-K x)`` (80 N m), as in a Monte-Carlo run: the end state, the plant's
+    statistics and its last diagnostics. At ``mu`` = 0.2 the wheel slips in some of the substeps (185 of 6,000)."""
+    p = Parameters()
+    K = lqr_gain(p)
+    plant = ContactPlant(p, mu=mu)
+    plant.reset([0.0, math.radians(10.0), 0.0, 0.0])
+    pulse = make_disturbance("pulse", 80.0, 1.01, 0.1)  # edges inside samples, as the Monte-Carlo's random onsets
+    x = plant.state
+    for _ in range(samples):
+        x = step(plant, saturate(float(-(K @ x).item()), 80.0), DT, pulse)
+    return x, plant.statistics(), plant.step_info()
+
+
+def candidate_step(plant: ContactPlant, u: float, dt: float, disturbance) -> np.ndarray:
+    return plant.make_step(u, dt, disturbance)
+
+
+def main(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
+    parser.add_argument("--repeats", type=int, default=7)
+    args = parser.parse_args(argv)
+    ratios = []
+    for rep in range(args.repeats):
+        order = [("baseline", textbook_make_step), ("candidate", candidate_step)]
+        if rep % 2:
+            order.reverse()
+        times, ends = {}, {}
+        for name, fn in order:
+            t = time.perf_counter()
+            ends[name] = run(fn)
+            times[name] = time.perf_counter() - t
+        (xb, sb, ib), (xc, sc, ic) = ends["baseline"], ends["candidate"]
+        if not (np.array_equal(xb, xc) and sb == sc and ib == ic):
+            print(
+                json.dumps(
+                    {"error": "the loops differ", "baseline": [xb.tolist(), sb, ib], "candidate": [xc.tolist(), sc, ic]}
+                )
+            )
+            return 1
+        ratios.append(times["baseline"] / times["candidate"])
+        print(
+            json.dumps(
+                {
+                    "repeat": rep,
+                    "first": order[0][0],
+                    **{f"{k}_s": round(v, 4) for k, v in times.items()},
+                    "ratio": round(ratios[-1], 2),
+                    "slip_substeps": sc["slip_substeps"],
+                }
+            )
+        )
+    print(
+        json.dumps(
+            {
+                "substeps_per_repeat": SAMPLES * round(DT / 1e-3),
+                "median_ratio": round(statistics.median(ratios), 2),
+                "min_ratio": round(min(ratios), 2),
+                "max_ratio": round(max(ratios), 2),
+                "bitwise_equal": True,
+            }
+        )
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
