@@ -3,6 +3,7 @@ kept here as :func:`textbook_make_step`) against ``ContactPlant.make_step``, whi
 functions that API wraps, side by side in one process.
 
     python benchmarks/contact_step.py [--repeats N]
+    python benchmarks/contact_step.py --short-substeps
 
 Each repeat runs one Monte-Carlo run's worth of samples (300 samples of 20 ms, 6 s, the
 Monte-Carlo study's duration; 1 ms substeps) from 10 deg with both loops on two fresh plants,
@@ -10,6 +11,9 @@ alternating which goes first, under the saturated LQR at friction 0.2 (the wheel
 the substeps) and an 80 N pulse from 1.01 to 1.11 s, and checks that the two end states, the plants' statistics and last
 diagnostics are equal bit for bit. Prints one JSON line per repeat and a summary line (median ratio
 and its spread).
+
+``--short-substeps`` instead prints the measurement behind the plant's short-substep limitation
+(:func:`short_substep_scan`).
 
 :func:`textbook_make_step` is also the tests' reference (``tests/conftest.py``, fixture
 ``contact_step``): the plant must equal it bit for bit, so change it only with the results of the
@@ -88,10 +92,42 @@ def candidate_step(plant: ContactPlant, u: float, dt: float, disturbance) -> np.
     return plant.make_step(u, dt, disturbance)
 
 
+SHORT_SUBSTEP_OFFSETS = (0.0, 1e-12, 1e-9, 1e-7, 1e-6, 3e-6, 1e-5, 3e-5, 6.5e-5, 1e-4, 3e-4, 1e-3, 5e-3)
+"""Onsets of the scan's pulse after the sample edge at 1 s (s); 6.5e-5 s is the Monte-Carlo's shortest."""
+
+
+def short_substep_scan() -> None:
+    """The contact plant's limitation with short substeps (module docstring of
+    ``hybridbalance.plants.contact``): the plant at rest on mu = 1, no torque, a 20 N pulse of 0.1 s
+    starting ``s`` after the sample edge at 1 s, so that one substep is ``s`` long; one JSON line per
+    ``s`` with the pitch rate at 1.4 s and the slip the plant reports (a rolling wheel has none)."""
+    for s in SHORT_SUBSTEP_OFFSETS:
+        plant = ContactPlant(Parameters(), mu=1.0)
+        plant.reset([0.0, 0.0, 0.0, 0.0])
+        pulse = make_disturbance("pulse", 20.0, 1.0 + s, 0.1)
+        for _ in range(70):
+            x = plant.make_step(0.0, DT, pulse)
+        st = plant.statistics()
+        print(
+            json.dumps(
+                {
+                    "onset_after_sample_edge_s": s,
+                    "thetadot_at_1_4_s": float(x[3]),
+                    "max_abs_slip_speed": st["max_abs_slip_speed"],
+                    "slip_substeps": st["slip_substeps"],
+                }
+            )
+        )
+
+
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
     parser.add_argument("--repeats", type=int, default=7)
+    parser.add_argument("--short-substeps", action="store_true", help="run the short-substep scan instead")
     args = parser.parse_args(argv)
+    if args.short_substeps:
+        short_substep_scan()
+        return 0
     ratios = []
     for rep in range(args.repeats):
         order = [("baseline", textbook_make_step), ("candidate", candidate_step)]

@@ -48,6 +48,22 @@ Notes
   bookkeeping has nothing to do here: nothing is added, removed or called back during a run.
   Its one check, that dynamic bodies have a positive, finite mass and moment, is
   :class:`~hybridbalance.model.Parameters`' own.
+* **Short substeps (a limitation, measured 2026-12-20, not fixed).** A disturbance edge close
+  to a sample edge makes one substep much shorter than the others, and Chipmunk then reports
+  slip that is not there. At rest on mu = 1, no torque, a 20 N pulse of 0.1 s whose onset is s
+  after a sample edge (``python benchmarks/contact_step.py --short-substeps``):
+  - s of 1e-3 s or more: no slip;
+  - s = 3e-4 s: one substep slipping, at 1.3e-3 m/s;
+  - s = 6.5e-5 s: 53 substeps, at most 9.1e-3 m/s; the pitch rate 0.3 s after the pulse is
+    within 0.2 % of its value for s = 1e-4 s;
+  - s = 1e-5 s: 195 substeps, 3.2e-2 m/s, that pitch rate 14 % below its value for 1e-4 s;
+  - s of 3e-6 s or less: about 400 substeps, 3.2e-2 m/s, that pitch rate a quarter of its value
+    for s = 1e-3 s (7.4e-3 against 3.3e-2 rad/s).
+  The cause is a conjecture, not shown by a run: Chipmunk scales the impulses it carries over by
+  the ratio of consecutive step lengths. In the Monte-Carlo study's draws the shortest such
+  substep is 6.5e-5 s (sample 7, a pulse onset at 2.70006 s), and every controller recovers in
+  that sample. A fix (no substep much shorter than ``max_substep``, the force averaged over the
+  merged substep) changes results and is left for a change of its own.
 """
 
 from __future__ import annotations
