@@ -1,6 +1,6 @@
-"""The contact plant's substep loop: through pymunk's public API (the plant's code until 2026-12-20,
-kept here as :func:`textbook_make_step`) against ``ContactPlant.make_step``, which calls the C
-functions that API wraps, side by side in one process.
+"""The contact plant's substep loop: through pymunk's public API, split at the disturbance's jumps
+(the plant's code until 2026-12-20, kept here as :func:`textbook_make_step`), against
+``ContactPlant.make_step``, which calls the C functions that API wraps, side by side in one process.
 
     python benchmarks/contact_step.py [--repeats N]
     python benchmarks/contact_step.py --short-substeps
@@ -8,16 +8,15 @@ functions that API wraps, side by side in one process.
 Each repeat runs one Monte-Carlo run's worth of samples (300 samples of 20 ms, 6 s, the
 Monte-Carlo study's duration; 1 ms substeps) from 10 deg with both loops on two fresh plants,
 alternating which goes first, under the saturated LQR at friction 0.2 (the wheel slips in some of
-the substeps) and an 80 N pulse from 1.01 to 1.11 s, and checks that the two end states, the plants' statistics and last
-diagnostics are equal bit for bit. Prints one JSON line per repeat and a summary line (median ratio
-and its spread).
-
-``--short-substeps`` instead prints the measurement behind the plant's short-substep limitation
-(:func:`short_substep_scan`).
+the substeps) and no disturbance, and checks that the two end states, the plants' statistics and
+last diagnostics are equal bit for bit. Prints one JSON line per repeat and a summary line (median
+ratio and its spread). In a sample where the disturbance jumps the two loops differ by design: the
+old one split the substeps at the jump, the plant takes equal substeps (``--short-substeps``
+instead prints the measurement behind that change, :func:`short_substep_scan`).
 
 :func:`textbook_make_step` is also the tests' reference (``tests/conftest.py``, fixture
-``contact_step``): the plant must equal it bit for bit, so change it only with the results of the
-pipeline.
+``contact_step``): without a jump inside a sample the plant must equal it bit for bit, so change it
+only with the results of the pipeline.
 """
 
 from __future__ import annotations
@@ -75,16 +74,17 @@ def textbook_make_step(plant: ContactPlant, u: float, dt: float, disturbance) ->
 
 def run(step, mu: float = 0.2, samples: int = SAMPLES) -> tuple[np.ndarray, dict, dict]:
     """``samples`` samples of ``step(plant, u, dt, disturbance)`` on a fresh plant from 10 deg under
-    the saturated LQR ``sat(-K x)`` (80 N m), as in a Monte-Carlo run: the end state, the plant's
+    the saturated LQR ``sat(-K x)`` (80 N m), as in a Monte-Carlo run, without a disturbance (the
+    two loops differ in the samples where one jumps, by design): the end state, the plant's
     statistics and its last diagnostics. At ``mu`` = 0.2 the wheel slips in some of the substeps (185 of 6,000)."""
     p = Parameters()
     K = lqr_gain(p)
     plant = ContactPlant(p, mu=mu)
     plant.reset([0.0, math.radians(10.0), 0.0, 0.0])
-    pulse = make_disturbance("pulse", 80.0, 1.01, 0.1)  # edges inside samples, as the Monte-Carlo's random onsets
+    none = make_disturbance("none")
     x = plant.state
     for _ in range(samples):
-        x = step(plant, saturate(float(-(K @ x).item()), 80.0), DT, pulse)
+        x = step(plant, saturate(float(-(K @ x).item()), 80.0), DT, none)
     return x, plant.statistics(), plant.step_info()
 
 
@@ -97,27 +97,40 @@ SHORT_SUBSTEP_OFFSETS = (0.0, 1e-12, 1e-9, 1e-7, 1e-6, 3e-6, 1e-5, 3e-5, 6.5e-5,
 
 
 def short_substep_scan() -> None:
-    """The contact plant's limitation with short substeps (module docstring of
-    ``hybridbalance.plants.contact``): the plant at rest on mu = 1, no torque, a 20 N pulse of 0.1 s
-    starting ``s`` after the sample edge at 1 s, so that one substep is ``s`` long; one JSON line per
-    ``s`` with the pitch rate at 1.4 s and the slip the plant reports (a rolling wheel has none)."""
+    """Why the plant takes equal substeps (module docstring of ``hybridbalance.plants.contact``): the
+    plant at rest on mu = 1, no torque, a 20 N pulse of 0.1 s starting ``s`` after the sample edge at
+    1 s. The loop before 2026-12-20 (:func:`textbook_make_step`) split the substeps at the pulse's
+    edges, so one substep was ``s`` long; the plant's own loop takes equal substeps and gives the
+    substep with the edge the force's mean. One JSON line per ``s`` and loop: the pitch rate at
+    1.4 s and the slip the plant reports (a rolling wheel has none), and the ODE plant's pitch rate
+    for the same pulse, an independent reference."""
+    from hybridbalance.model import ModelOptions
+    from hybridbalance.plants.ode import ODEPlant
+
     for s in SHORT_SUBSTEP_OFFSETS:
-        plant = ContactPlant(Parameters(), mu=1.0)
-        plant.reset([0.0, 0.0, 0.0, 0.0])
         pulse = make_disturbance("pulse", 20.0, 1.0 + s, 0.1)
+        ode = ODEPlant(Parameters(), ModelOptions(body_reaction_torque=True))
+        ode.reset([0.0, 0.0, 0.0, 0.0])
         for _ in range(70):
-            x = plant.make_step(0.0, DT, pulse)
-        st = plant.statistics()
-        print(
-            json.dumps(
-                {
-                    "onset_after_sample_edge_s": s,
-                    "thetadot_at_1_4_s": float(x[3]),
-                    "max_abs_slip_speed": st["max_abs_slip_speed"],
-                    "slip_substeps": st["slip_substeps"],
-                }
+            x_ode = ode.make_step(0.0, DT, pulse)
+        for name, step in (("split_at_edges", textbook_make_step), ("equal_substeps", candidate_step)):
+            plant = ContactPlant(Parameters(), mu=1.0)
+            plant.reset([0.0, 0.0, 0.0, 0.0])
+            for _ in range(70):
+                x = step(plant, 0.0, DT, pulse)
+            st = plant.statistics()
+            print(
+                json.dumps(
+                    {
+                        "onset_after_sample_edge_s": s,
+                        "loop": name,
+                        "thetadot_at_1_4_s": float(x[3]),
+                        "ode_thetadot_at_1_4_s": float(x_ode[3]),
+                        "max_abs_slip_speed": st["max_abs_slip_speed"],
+                        "slip_substeps": st["slip_substeps"],
+                    }
+                )
             )
-        )
 
 
 def main(argv: list[str]) -> int:

@@ -408,39 +408,80 @@ def _contact_run(step, mu, x0, torques, disturbance, dt=0.02, **kwargs):
 def test_make_step_equals_the_public_api_loop_bit_for_bit(mu, contact_step):
     """ContactPlant.make_step calls Chipmunk's C functions directly; the loop through pymunk's
     properties and Space.step (benchmarks/contact_step.py, the plant's code before 2026-12-20) gives
-    the same states, statistics and diagnostics to the bit: slipping and rolling substeps, a pulse
-    whose edges split samples (three segments in one sample: a 5 ms pulse inside it), saturated and
-    sign-changing torques."""
-    from hybridbalance.disturbances import PulseDisturbance
-
+    the same states, statistics and diagnostics to the bit where no disturbance jumps inside a sample:
+    slipping and rolling substeps, saturated and sign-changing torques, a constant force (a step at
+    t = 0, no jump inside the run)."""
     torques = [80.0 * math.sin(0.3 * k) for k in range(40)] + [-80.0] * 5 + [3.0] * 15
-    pulse = PulseDisturbance(60.0, 0.2135, 0.005)
 
     def new(plant, u, dt, d):
         return plant.make_step(u, dt, d)
 
-    ref = _contact_run(contact_step.textbook_make_step, mu, [0.1, 0.2, -0.3, 0.5], torques, pulse)
-    got = _contact_run(new, mu, [0.1, 0.2, -0.3, 0.5], torques, pulse)
-    assert all(np.array_equal(a, b) for a, b in zip(ref[0], got[0]))
-    assert ref[1:] == got[1:]
-    st = got[1]
-    assert st["substeps"] == 60 * 20 + 1  # 13.5 + 5 + 1.5 ms: 14 + 5 + 2 substeps in the pulse's sample
-    assert 0 < st["slip_substeps"] < st["substeps"]  # both branches of the slip bookkeeping ran
+    for d in (NONE, StepDisturbance(35.0, 0.0)):
+        ref = _contact_run(contact_step.textbook_make_step, mu, [0.1, 0.2, -0.3, 0.5], torques, d)
+        got = _contact_run(new, mu, [0.1, 0.2, -0.3, 0.5], torques, d)
+        assert all(np.array_equal(a, b) for a, b in zip(ref[0], got[0]))
+        assert ref[1:] == got[1:]
+        st = got[1]
+        assert st["substeps"] == 60 * 20
+        assert 0 < st["slip_substeps"] < st["substeps"]  # both branches of the slip bookkeeping ran
 
 
 def test_make_step_equals_the_public_api_loop_for_uneven_substeps(contact_step):
-    """Samples that do not divide into whole substeps (7 ms with at most 0.8 ms: nine of 0.78 ms) and a
-    smaller slip threshold: still the same to the bit."""
+    """Samples that do not divide into whole substeps (7 ms with at most 0.8 ms: nine of 0.78 ms), a
+    constant force and a smaller slip threshold: still the same to the bit."""
     torques = [25.0 * math.cos(0.5 * k) for k in range(30)]
     kw = {"max_substep": 8e-4, "slip_threshold": 1e-5}
 
     def new(plant, u, dt, d):
         return plant.make_step(u, dt, d)
 
-    ref = _contact_run(
-        contact_step.textbook_make_step, 0.1, [0.0, -0.1, 0.2, 0.0], torques, StepDisturbance(-20.0, 0.05), 7e-3, **kw
-    )
-    got = _contact_run(new, 0.1, [0.0, -0.1, 0.2, 0.0], torques, StepDisturbance(-20.0, 0.05), 7e-3, **kw)
+    d = StepDisturbance(-20.0, 0.0)
+    ref = _contact_run(contact_step.textbook_make_step, 0.1, [0.0, -0.1, 0.2, 0.0], torques, d, 7e-3, **kw)
+    got = _contact_run(new, 0.1, [0.0, -0.1, 0.2, 0.0], torques, d, 7e-3, **kw)
     assert all(np.array_equal(a, b) for a, b in zip(ref[0], got[0]))
     assert ref[1:] == got[1:]
-    assert got[1]["substeps"] == 30 * 9 + 1
+    assert got[1]["substeps"] == 30 * 9
+
+
+# -- equal substeps: a jump of the disturbance inside a substep ------------------------------------
+
+
+def test_substep_forces_are_the_means_over_equal_substeps():
+    """A 60 N pulse from 0.2135 to 0.2185 s in the sample [0.2, 0.22] of 20 substeps: half the force
+    in the two substeps its edges cut in halves, all of it in the four between, none elsewhere; the
+    impulse is the pulse's."""
+    from hybridbalance.disturbances import PulseDisturbance
+    from hybridbalance.plants.contact import substep_forces
+
+    pulse = PulseDisturbance(60.0, 0.2135, 0.005)
+    f = substep_forces(pulse, 0.2, 0.22, 20, sorted(pulse.breakpoints()))
+    want = [0.0] * 13 + [30.0] + [60.0] * 4 + [30.0] + [0.0]
+    assert f == pytest.approx(want, rel=1e-9, abs=1e-9)
+    assert f[:13] == [0.0] * 13 and f[14:18] == [60.0] * 4 and f[19] == 0.0  # no jump inside: exact
+    assert sum(f) * 0.001 == pytest.approx(60.0 * 0.005, rel=1e-12)
+    step = StepDisturbance(-8.0, 0.2003)  # one jump, 0.3 of the way into the first substep
+    assert substep_forces(step, 0.2, 0.202, 2, [0.2003]) == pytest.approx([-8.0 * 0.7, -8.0], rel=1e-9)
+
+
+@pytest.mark.parametrize("s", [0.0, 1e-12, 1e-9, 1e-6, 6.5e-5, 3e-4, 5e-3])
+def test_a_pulse_at_any_offset_from_a_sample_edge_moves_the_plant_as_the_ode_plant(s):
+    """At rest on ample friction, no torque, a 20 N pulse of 0.1 s starting s after the sample edge at
+    1 s: the pitch rate 0.3 s after the pulse equals the ODE plant's with the reaction torque (an
+    independent model) within 0.1 %, and the wheel rolls without slip. Splitting the substeps at the
+    pulse's edges, as the plant did before 2026-12-20, gave a substep s long, spurious slip (up to
+    3e-2 m/s in 400 substeps) and, for s <= 3e-6 s, a quarter of the pitch rate."""
+    from hybridbalance.disturbances import PulseDisturbance
+
+    pulse = PulseDisturbance(20.0, 1.0 + s, 0.1)
+    contact = ContactPlant(P, 1.0)
+    contact.reset([0.0, 0.0, 0.0, 0.0])
+    ode = ODEPlant(P, ModelOptions(body_reaction_torque=True))
+    ode.reset([0.0, 0.0, 0.0, 0.0])
+    for _ in range(70):
+        x = contact.make_step(0.0, 0.02, pulse)
+        x_ode = ode.make_step(0.0, 0.02, pulse)
+    assert abs(x_ode[3]) > 0.03  # the pulse moved the chair
+    assert x[3] == pytest.approx(x_ode[3], rel=1e-3)
+    st = contact.statistics()
+    assert st["slip_substeps"] == 0 and st["max_abs_slip_speed"] < 1e-9
+    assert st["substeps"] == 70 * 20  # equal substeps: none added at the pulse's edges

@@ -74,8 +74,10 @@ def _substeps(plant):
 @pytest.mark.parametrize("index", [0, 1], ids=["ode", "contact"])
 def test_disturbance_edges_split_a_sample_only_inside_it(index):
     """Substeps counted by hand (binary-exact times): 2^-10 s substeps, 2^-6 s samples (16 each);
-    pulse edges on sample boundaries add nothing, an edge inside a sample splits it in two parts
-    of ceil(length / max_substep) substeps each."""
+    pulse edges on sample boundaries add nothing. In the ODE plant an edge inside a sample splits it
+    in two parts of ceil(length / max_substep) substeps each; the contact plant keeps its 16 equal
+    substeps and averages the force over the one with the edge (plants/contact.py, "Equal
+    substeps")."""
     h, dt = 2.0**-10, 2.0**-6
     plant = _plants(h)[index]
     plant.reset([0.0, 0.05, 0.0, 0.0])
@@ -87,7 +89,7 @@ def test_disturbance_edges_split_a_sample_only_inside_it(index):
     inside = PulseDisturbance(10.0, onset=2 * dt + 5.5 * h, duration=dt)  # both edges 5.5 substeps into a sample
     for _ in range(8):
         plant.make_step(0.0, dt, inside)
-    assert _substeps(plant) == 6 * 16 + 2 * (6 + 11)
+    assert _substeps(plant) == (6 * 16 + 2 * (6 + 11) if index == 0 else 8 * 16)
 
 
 @pytest.mark.parametrize("index", [0, 1], ids=["ode", "contact"])
@@ -114,7 +116,8 @@ def test_make_plant_passes_the_substep_and_rejects_unknown_names():
 @pytest.mark.parametrize("index", [0, 1], ids=["ode", "contact"])
 def test_a_sample_shorter_than_a_substep_is_one_substep(index):
     """2^-11 s samples with 2^-10 s substeps: one substep each, 8 in all; an edge inside such a
-    sample splits it into two substeps."""
+    sample splits it into two substeps in the ODE plant and not in the contact plant (equal
+    substeps)."""
     h = 2.0**-10
     plant = _plants(h)[index]
     plant.reset([0.0, 0.05, 0.0, 0.0])
@@ -123,7 +126,7 @@ def test_a_sample_shorter_than_a_substep_is_one_substep(index):
     assert _substeps(plant) == 8
     plant.reset([0.0, 0.05, 0.0, 0.0])
     plant.make_step(0.0, h / 2, StepDisturbance(10.0, h / 4))
-    assert _substeps(plant) == 2
+    assert _substeps(plant) == (2 if index == 0 else 1)
 
 
 def test_ode_plant_before_any_reset_and_its_substep_bounds():

@@ -41,29 +41,32 @@ Notes
   callbacks added or removed during a step) it was about three times that. ``make_step`` calls
   the C functions those wrap (``cpBodySetTorque``, ``cpBodySetForce``, ``cpSpaceStep``,
   ``cpBodyGetVelocity``, ``cpBodyGetAngularVelocity``) with the same arguments in the same
-  order, so the states are equal bit for bit (``benchmarks/contact_step.py`` keeps the loop
-  through pymunk's public API; the tests compare the two with ``==``). This uses pymunk's
+  order, so where the disturbance does not jump inside a sample the states are equal bit for bit
+  to those of the loop through pymunk's public API (``benchmarks/contact_step.py`` keeps it; the
+  tests compare the two with ``==``). This uses pymunk's
   private ``_body``/``_space`` handles and ``pymunk._chipmunk_cffi.lib`` (pymunk is pinned in
   ``environment.lock``; the tests fail if an upgrade changes what they wrap). ``Space.step``'s
   bookkeeping has nothing to do here: nothing is added, removed or called back during a run.
   Its one check, that dynamic bodies have a positive, finite mass and moment, is
   :class:`~hybridbalance.model.Parameters`' own.
-* **Short substeps (a limitation, measured 2026-12-20, not fixed).** A disturbance edge close
-  to a sample edge makes one substep much shorter than the others, and Chipmunk then reports
-  slip that is not there. At rest on mu = 1, no torque, a 20 N pulse of 0.1 s whose onset is s
-  after a sample edge (``python benchmarks/contact_step.py --short-substeps``):
+* **Equal substeps.** Each sample is split into equal substeps of at most ``max_substep``; a
+  substep in which the disturbance jumps gets the force's mean over it (:func:`substep_forces`),
+  so the impulse is exact, and the jump is not a substep boundary as in the ODE plant. Until
+  2026-12-20 the substeps were split at the jumps, and a jump close to a sample edge made one
+  substep short, after which Chipmunk reported slip that was not there
+  (``python benchmarks/contact_step.py --short-substeps``; at rest on mu = 1, no torque, a 20 N
+  pulse of 0.1 s whose onset is s after a sample edge):
   - s of 1e-3 s or more: no slip;
   - s = 3e-4 s: one substep slipping, at 1.3e-3 m/s;
-  - s = 6.5e-5 s: 53 substeps, at most 9.1e-3 m/s; the pitch rate 0.3 s after the pulse is
-    within 0.2 % of its value for s = 1e-4 s;
-  - s = 1e-5 s: 195 substeps, 3.2e-2 m/s, that pitch rate 14 % below its value for 1e-4 s;
-  - s of 3e-6 s or less: about 400 substeps, 3.2e-2 m/s, that pitch rate a quarter of its value
-    for s = 1e-3 s (7.4e-3 against 3.3e-2 rad/s).
-  The cause is a conjecture, not shown by a run: Chipmunk scales the impulses it carries over by
-  the ratio of consecutive step lengths. In the Monte-Carlo study's draws the shortest such
-  substep is 6.5e-5 s (sample 7, a pulse onset at 2.70006 s), and every controller recovers in
-  that sample. A fix (no substep much shorter than ``max_substep``, the force averaged over the
-  merged substep) changes results and is left for a change of its own.
+  - s = 6.5e-5 s (the Monte-Carlo draws' shortest): 53 substeps, at most 9.1e-3 m/s;
+  - s = 1e-5 s: 195 substeps, 3.2e-2 m/s, the pitch rate 0.3 s after the pulse 14 % below the
+    ODE plant's (with the reaction torque, an independent model);
+  - s of 3e-6 s or less: about 400 substeps, 3.2e-2 m/s, that pitch rate a quarter of the ODE
+    plant's (7.4e-3 against 3.3e-2 rad/s).
+  With equal substeps: no slip and that pitch rate within 6.4e-6 relative of the ODE plant's
+  for every s of the scan (``tests/test_contact.py`` holds it to 0.1 %). Why a short substep misleads
+  Chipmunk is a conjecture, not shown by a run: it scales the impulses it carries over by the
+  ratio of consecutive step lengths.
 """
 
 from __future__ import annotations
@@ -80,7 +83,7 @@ from hybridbalance.disturbances import Disturbance
 from hybridbalance.model import ModelOptions, Parameters
 from hybridbalance.settings import ContactSettings, Settings
 
-__all__ = ["ContactSettings", "ContactPlant", "GROUND_FRICTION", "make_ground", "build"]
+__all__ = ["ContactSettings", "ContactPlant", "GROUND_FRICTION", "make_ground", "substep_forces", "build"]
 
 GROUND_FRICTION = 1.0
 """Friction coefficient of the ground shape; pymunk multiplies it by the other shape's."""
@@ -103,6 +106,25 @@ def make_ground(space: pymunk.Space, a=(-_GROUND_HALF_LENGTH, 0.0), b=(_GROUND_H
     ground.elasticity = 0.0
     space.add(ground)
     return ground
+
+
+def substep_forces(disturbance: Disturbance, t0: float, t1: float, n: int, edges) -> list[float]:
+    """Force of each of the ``n`` equal substeps of ``[t0, t1]`` (N): the disturbance's value on a
+    substep without a jump, its mean over the substep (pieces weighted by their lengths) on one
+    with a jump among ``edges`` strictly inside it. The disturbance is piecewise constant, so
+    each piece's value is read at its midpoint."""
+    h = (t1 - t0) / n
+    bounds = [t0 + k * h for k in range(n)] + [t1]
+    out = []
+    for a, b in zip(bounds[:-1], bounds[1:]):
+        inner = [e for e in edges if a < e < b]
+        if not inner:
+            out.append(float(disturbance.force(0.5 * (a + b))))
+            continue
+        pts = [a, *inner, b]
+        impulse = sum(float(disturbance.force(0.5 * (p + q))) * (q - p) for p, q in zip(pts[:-1], pts[1:]))
+        out.append(impulse / (b - a))
+    return out
 
 
 @dataclass
@@ -230,12 +252,21 @@ class ContactPlant:
 
     # -- stepping -------------------------------------------------------------------------
     def make_step(self, u: float, dt: float, disturbance: Disturbance) -> np.ndarray:
-        """Advance by ``dt`` with the single-wheel torque ``u`` held; substeps <= ``max_substep``.
+        """Advance by ``dt`` with the single-wheel torque ``u`` held, in equal substeps <= ``max_substep``.
 
-        The interval is split at the disturbance's jump times, as in the ODE plant.
+        A substep in which the disturbance jumps gets the force's mean over the substep, so the
+        impulse is exact; the substeps are not split at the jump, as the ODE plant's are, because
+        Chipmunk reports slip that is not there after a short substep (module docstring, "Equal
+        substeps").
         """
         t0, t1 = self.t, self.t + dt
-        cuts = [t0] + sorted(b for b in disturbance.breakpoints() if t0 < b < t1) + [t1]
+        n = max(1, math.ceil((t1 - t0) / self.settings.max_substep - 1e-9))
+        h = (t1 - t0) / n
+        edges = sorted(b for b in disturbance.breakpoints() if t0 < b < t1)
+        if edges:
+            forces = substep_forces(disturbance, t0, t1, n, edges)
+        else:
+            forces = [float(disturbance.force(0.5 * (t0 + t1)))] * n
         tau = 2.0 * float(u)
         thr = self.settings.slip_threshold
         r = self.params.r
@@ -250,28 +281,23 @@ class ContactPlant:
             self._slip_substeps,
             self._slip_time,
         )
-        for a, b in zip(cuts[:-1], cuts[1:]):
-            n = max(1, math.ceil((b - a) / self.settings.max_substep - 1e-9))
-            h = (b - a) / n
-            F = float(disturbance.force(0.5 * (a + b)))
-            force = (F, 0.0)  # world frame, at the centre of gravity
-            for _ in range(n):
-                # Chipmunk clears force and torque after each step: apply them every substep
-                set_torque(wheel_c, -tau)
-                set_torque(body_c, tau)
-                set_force(body_c, force)
-                space_step(space_c, h)
-                w_wheel = angular_velocity(wheel_c)
-                s = abs(velocity(wheel_c).x + w_wheel * r)  # slip_speed()
-                if s > max_slip:
-                    max_slip = s
-                if s > thr:
-                    slip_substeps += 1
-                    slip_time += h
-                w = abs(w_wheel - angular_velocity(body_c))
-                if w > max_motor:
-                    max_motor = w
-            self._substeps += n
+        for F in forces:
+            # Chipmunk clears force and torque after each step: apply them every substep
+            set_torque(wheel_c, -tau)
+            set_torque(body_c, tau)
+            set_force(body_c, (F, 0.0))  # world frame, at the centre of gravity
+            space_step(space_c, h)
+            w_wheel = angular_velocity(wheel_c)
+            s = abs(velocity(wheel_c).x + w_wheel * r)  # slip_speed()
+            if s > max_slip:
+                max_slip = s
+            if s > thr:
+                slip_substeps += 1
+                slip_time += h
+            w = abs(w_wheel - angular_velocity(body_c))
+            if w > max_motor:
+                max_motor = w
+        self._substeps += n
         self._max_slip, self._max_motor_speed = max_slip, max_motor
         self._slip_substeps, self._slip_time = slip_substeps, slip_time
         self._contact_forces(h)
