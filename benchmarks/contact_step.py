@@ -99,7 +99,8 @@ SHORT_SUBSTEP_OFFSETS = (0.0, 1e-12, 1e-9, 1e-7, 1e-6, 3e-6, 1e-5, 3e-5, 6.5e-5,
 def short_substep_scan() -> None:
     """Why the plant takes equal substeps (module docstring of ``hybridbalance.plants.contact``): the
     plant at rest on mu = 1, no torque, a 20 N pulse of 0.1 s starting ``s`` after the sample edge at
-    1 s. The loop before 2026-12-20 (:func:`textbook_make_step`) split the substeps at the pulse's
+    1 s (which the plant's clock reaches as 1.0000000000000004 s, so ``s = 0`` puts the onset 4e-16 s
+    before that sample edge). The loop before 2026-12-20 (:func:`textbook_make_step`) split the substeps at the pulse's
     edges, so one substep was ``s`` long; the plant's own loop takes equal substeps and gives the
     substep with the edge the force's mean. One JSON line per ``s`` and loop: the pitch rate at
     1.4 s and the slip the plant reports (a rolling wheel has none), and the ODE plant's pitch rate
@@ -133,6 +134,37 @@ def short_substep_scan() -> None:
             )
 
 
+RATIO_RUNS = ((1e-3, 3e-6), (1e-5, 3e-6), (1e-5, 3e-8))
+"""(max_substep, offset) of the ratio check: the short substep 3e-6 s after 1 ms substeps (ratio about
+300), after 10 us ones (about 3), and 3e-8 s after 10 us ones (about 300 again)."""
+
+
+def ratio_check() -> None:
+    """Whether the old loop's spurious slip follows the short substep's length or its ratio to the
+    substep before it: the scan's pulse at three (max_substep, offset) pairs, the old loop only; one
+    JSON line each."""
+    for max_substep, s in RATIO_RUNS:
+        plant = ContactPlant(Parameters(), mu=1.0, max_substep=max_substep)
+        plant.reset([0.0, 0.0, 0.0, 0.0])
+        pulse = make_disturbance("pulse", 20.0, 1.0 + s, 0.1)
+        for _ in range(70):
+            x = textbook_make_step(plant, 0.0, DT, pulse)
+        st = plant.statistics()
+        print(
+            json.dumps(
+                {
+                    "ratio_check": True,
+                    "max_substep_s": max_substep,
+                    "onset_after_sample_edge_s": s,
+                    "thetadot_at_1_4_s": float(x[3]),
+                    "max_abs_slip_speed": st["max_abs_slip_speed"],
+                    "slip_substeps": st["slip_substeps"],
+                    "substeps": st["substeps"],
+                }
+            )
+        )
+
+
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
     parser.add_argument("--repeats", type=int, default=7)
@@ -140,6 +172,7 @@ def main(argv: list[str]) -> int:
     args = parser.parse_args(argv)
     if args.short_substeps:
         short_substep_scan()
+        ratio_check()
         return 0
     ratios = []
     for rep in range(args.repeats):

@@ -426,6 +426,28 @@ def test_make_step_equals_the_public_api_loop_bit_for_bit(mu, contact_step):
         assert 0 < st["slip_substeps"] < st["substeps"]  # both branches of the slip bookkeeping ran
 
 
+def test_make_step_equals_the_public_api_loop_with_jumps_on_sample_edges(contact_step):
+    """Binary-exact times (2^-6 s samples of 16 substeps of 2^-10 s): a pulse whose edges fall exactly
+    on sample edges in the middle of the run jumps inside no sample, so both loops take the same
+    substeps and forces, to the bit."""
+    from hybridbalance.disturbances import PulseDisturbance
+
+    dt = 2.0**-6
+    torques = [40.0 * math.sin(0.2 * k) for k in range(40)]
+    pulse = PulseDisturbance(70.0, 10 * dt, 7 * dt)
+    kw = {"max_substep": 2.0**-10}
+
+    def new(plant, u, d_t, d):
+        return plant.make_step(u, d_t, d)
+
+    ref = _contact_run(contact_step.textbook_make_step, 0.3, [0.0, 0.1, 0.0, 0.0], torques, pulse, dt, **kw)
+    got = _contact_run(new, 0.3, [0.0, 0.1, 0.0, 0.0], torques, pulse, dt, **kw)
+    assert all(np.array_equal(a, b) for a, b in zip(ref[0], got[0]))
+    assert ref[1:] == got[1:]
+    assert got[1]["substeps"] == 40 * 16
+    assert not np.array_equal(got[0][-1], _contact_run(new, 0.3, [0.0, 0.1, 0.0, 0.0], torques, NONE, dt, **kw)[0][-1])
+
+
 def test_make_step_equals_the_public_api_loop_for_uneven_substeps(contact_step):
     """Samples that do not divide into whole substeps (7 ms with at most 0.8 ms: nine of 0.78 ms), a
     constant force and a smaller slip threshold: still the same to the bit."""
@@ -463,13 +485,40 @@ def test_substep_forces_are_the_means_over_equal_substeps():
     assert substep_forces(step, 0.2, 0.202, 2, [0.2003]) == pytest.approx([-8.0 * 0.7, -8.0], rel=1e-9)
 
 
+def test_substep_forces_in_the_corner_cases():
+    """Two jumps in one substep (a 0.4 ms pulse inside it, edges given in any order), one substep in
+    all (binary-exact times: exactly half the force), and jumps exactly on a substep boundary, which
+    split nothing: the substeps on either side read the force at their midpoints, to the bit (a
+    mean over a zero-length piece and the rest would give 15.970999999999998 here)."""
+    from hybridbalance.disturbances import PulseDisturbance
+    from hybridbalance.plants.contact import substep_forces
+
+    pulse = PulseDisturbance(60.0, 0.2013, 0.0004)
+    f = substep_forces(pulse, 0.2, 0.203, 3, [0.2017, 0.2013])
+    assert f[0] == 0.0 and f[2] == 0.0 and f[1] == pytest.approx(60.0 * 0.4, rel=1e-9)
+    h = 2.0**-10
+    assert substep_forces(StepDisturbance(10.0, h / 4), 0.0, h / 2, 1, [h / 4]) == [5.0]
+    t0, t1, n = 0.2, 0.22, 20
+    bound3 = t0 + 3 * (t1 - t0) / n  # as substep_forces computes the boundaries
+    f = substep_forces(StepDisturbance(15.971, bound3), t0, t1, n, [bound3])
+    assert f == [0.0] * 3 + [15.971] * 17
+    bound4 = t0 + 4 * (t1 - t0) / n
+    pulse = PulseDisturbance(15.971, 0.2013, bound4 - 0.2013)
+    assert pulse.onset + pulse.duration == bound4  # the pulse ends exactly on a boundary
+    f = substep_forces(pulse, t0, t1, n, sorted(pulse.breakpoints()))
+    assert f[2:4] == [15.971, 15.971] and f[4:] == [0.0] * 16
+    assert f[1] == pytest.approx(15.971 * 0.7, rel=1e-9)
+
+
 @pytest.mark.parametrize("s", [0.0, 1e-12, 1e-9, 1e-6, 6.5e-5, 3e-4, 5e-3])
 def test_a_pulse_at_any_offset_from_a_sample_edge_moves_the_plant_as_the_ode_plant(s):
-    """At rest on ample friction, no torque, a 20 N pulse of 0.1 s starting s after the sample edge at
-    1 s: the pitch rate 0.3 s after the pulse equals the ODE plant's with the reaction torque (an
-    independent model) within 0.1 %, and the wheel rolls without slip. Splitting the substeps at the
-    pulse's edges, as the plant did before 2026-12-20, gave a substep s long, spurious slip (up to
-    3e-2 m/s in 400 substeps) and, for s <= 3e-6 s, a quarter of the pitch rate."""
+    """At rest on ample friction, no torque, a 20 N pulse of 0.1 s starting s after 1 s (the 50th
+    sample edge, which the plant's clock, adding 0.02 fifty times, reaches as 1.0000000000000004 s,
+    so s = 0 puts the onset 4e-16 s before it): the pitch rate 0.3 s after the pulse equals the ODE
+    plant's with the reaction torque (an independent model) within 5e-5 relative (measured: at most
+    6.4e-6), and the wheel rolls without slip. Splitting the substeps at the pulse's edges, as the
+    plant did before 2026-12-20, failed both for s < 1e-3 s (README, "The contact plant's equal
+    substeps")."""
     from hybridbalance.disturbances import PulseDisturbance
 
     pulse = PulseDisturbance(20.0, 1.0 + s, 0.1)
@@ -481,7 +530,7 @@ def test_a_pulse_at_any_offset_from_a_sample_edge_moves_the_plant_as_the_ode_pla
         x = contact.make_step(0.0, 0.02, pulse)
         x_ode = ode.make_step(0.0, 0.02, pulse)
     assert abs(x_ode[3]) > 0.03  # the pulse moved the chair
-    assert x[3] == pytest.approx(x_ode[3], rel=1e-3)
+    assert x[3] == pytest.approx(x_ode[3], rel=5e-5)
     st = contact.statistics()
     assert st["slip_substeps"] == 0 and st["max_abs_slip_speed"] < 1e-9
     assert st["substeps"] == 70 * 20  # equal substeps: none added at the pulse's edges

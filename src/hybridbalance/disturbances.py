@@ -1,7 +1,9 @@
 """Horizontal disturbance forces at the centre of mass (Sect. 4.3.5).
 
-A disturbance is a piecewise-constant force schedule. Its ``breakpoints`` let the
-plant integrator stop exactly at a jump instead of smearing it across a step.
+A disturbance is a piecewise-constant force schedule. Its ``breakpoints`` tell the plants
+where it jumps: the ODE plant ends a substep exactly at a jump, the contact plant keeps equal
+substeps and gives the one with the jump the force's mean over it (``plants.contact``, "Equal
+substeps").
 """
 
 from __future__ import annotations

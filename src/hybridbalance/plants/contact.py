@@ -36,14 +36,15 @@ Notes
   ``Space.step``, so motor torques and the disturbance are re-applied before each substep.
 * The motor reaction torque on the body is physical and always present here; the paper's
   reduced model omits it (``ModelOptions.body_reaction_torque``).
-* **Substeps in C calls.** A substep is a few microseconds of Chipmunk; through pymunk's
-  properties and ``Space.step`` (which also runs Python bookkeeping for bodies, shapes and
-  callbacks added or removed during a step) it was about three times that. ``make_step`` calls
+* **Substeps in C calls.** A substep is a few microseconds of Chipmunk, and pymunk's properties
+  and ``Space.step`` (which also runs Python bookkeeping for bodies, shapes and callbacks added or
+  removed during a step) add Python work to each: the loop through them took 1.6-2.0x as long
+  (README, "The contact plant's substep loop"). ``make_step`` calls
   the C functions those wrap (``cpBodySetTorque``, ``cpBodySetForce``, ``cpSpaceStep``,
   ``cpBodyGetVelocity``, ``cpBodyGetAngularVelocity``) with the same arguments in the same
-  order, so where the disturbance does not jump inside a sample the states are equal bit for bit
-  to those of the loop through pymunk's public API (``benchmarks/contact_step.py`` keeps it; the
-  tests compare the two with ``==``). This uses pymunk's
+  order: in a run in which the disturbance never jumps inside a sample the states are equal bit
+  for bit to those of the loop through pymunk's public API (``benchmarks/contact_step.py`` keeps
+  it; the tests compare the two with ``==``). This uses pymunk's
   private ``_body``/``_space`` handles and ``pymunk._chipmunk_cffi.lib`` (pymunk is pinned in
   ``environment.lock``; the tests fail if an upgrade changes what they wrap). ``Space.step``'s
   bookkeeping has nothing to do here: nothing is added, removed or called back during a run.
@@ -51,27 +52,21 @@ Notes
   :class:`~hybridbalance.model.Parameters`' own.
 * **Equal substeps.** Each sample is split into equal substeps of at most ``max_substep``; a
   substep in which the disturbance jumps gets the force's mean over it (:func:`substep_forces`),
-  so the impulse is exact, and the jump is not a substep boundary as in the ODE plant. Until
-  2026-12-20 the substeps were split at the jumps, and a jump close to a sample edge made one
-  substep short, after which Chipmunk reported slip that was not there
-  (``python benchmarks/contact_step.py --short-substeps``; at rest on mu = 1, no torque, a 20 N
-  pulse of 0.1 s whose onset is s after a sample edge):
-  - s of 1e-3 s or more: no slip;
-  - s = 3e-4 s: one substep slipping, at 1.3e-3 m/s;
-  - s = 6.5e-5 s (the Monte-Carlo draws' shortest): 53 substeps, at most 9.1e-3 m/s;
-  - s = 1e-5 s: 195 substeps, 3.2e-2 m/s, the pitch rate 0.3 s after the pulse 14 % below the
-    ODE plant's (with the reaction torque, an independent model);
-  - s of 3e-6 s or less: about 400 substeps, 3.2e-2 m/s, that pitch rate a quarter of the ODE
-    plant's (7.4e-3 against 3.3e-2 rad/s).
-  With equal substeps: no slip and that pitch rate within 6.4e-6 relative of the ODE plant's
-  for every s of the scan (``tests/test_contact.py`` holds it to 0.1 %). Why a short substep misleads
-  Chipmunk is a conjecture, not shown by a run: it scales the impulses it carries over by the
-  ratio of consecutive step lengths.
+  so the impulse is kept (up to rounding) and, unlike in the ODE plant, the jump is not a substep
+  boundary. Until 2026-12-20 the substeps were split at the jumps; a jump close to a sample edge
+  then made one substep much shorter than the one before it, and after such a substep Chipmunk
+  reported slip that was not there and, for the shortest, a pitch response a quarter of the ODE
+  plant's. Runs show that it follows the ratio of consecutive substep lengths, not the length:
+  Chipmunk's ``cpSpaceStep`` scales the impulses it carries over from the last step by
+  ``dt / prev_dt``; that this scaling is the path to the slip is a conjecture. Measured, and the
+  numbers: README, "The contact plant's equal substeps" (``python benchmarks/contact_step.py
+  --short-substeps``).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -108,16 +103,17 @@ def make_ground(space: pymunk.Space, a=(-_GROUND_HALF_LENGTH, 0.0), b=(_GROUND_H
     return ground
 
 
-def substep_forces(disturbance: Disturbance, t0: float, t1: float, n: int, edges) -> list[float]:
+def substep_forces(disturbance: Disturbance, t0: float, t1: float, n: int, edges: Iterable[float]) -> list[float]:
     """Force of each of the ``n`` equal substeps of ``[t0, t1]`` (N): the disturbance's value on a
-    substep without a jump, its mean over the substep (pieces weighted by their lengths) on one
-    with a jump among ``edges`` strictly inside it. The disturbance is piecewise constant, so
-    each piece's value is read at its midpoint."""
+    substep without a jump, its mean over the substep (pieces weighted by their lengths, so the
+    impulse is the disturbance's up to rounding) on one with a jump among ``edges`` strictly inside
+    it; a jump exactly on a substep boundary splits nothing. The disturbance is piecewise constant,
+    so each piece's value is read at its midpoint."""
     h = (t1 - t0) / n
     bounds = [t0 + k * h for k in range(n)] + [t1]
     out = []
     for a, b in zip(bounds[:-1], bounds[1:]):
-        inner = [e for e in edges if a < e < b]
+        inner = sorted(e for e in edges if a < e < b)
         if not inner:
             out.append(float(disturbance.force(0.5 * (a + b))))
             continue
