@@ -23,6 +23,9 @@ configuration (median/max ms per solve, iterations, failures, max pitch differen
 controller's default). HPIPM runs once more with ``inf: 1e4`` instead of the interface's
 default ``1e8`` for the unbounded variables (``lifted_sqp_hpipm_gauss_newton_inf1e4``): the
 interface gives every variable a box, infinite bounds replaced by ``inf``.
+fatrop runs once more with the NLP's functions compiled (``lifted_fatrop_jit``, ``gcc -O1``), and
+for both fatrop rows the line carries fatrop's own timers per solve (``time_split_ms``): how much of
+a solve is its linear algebra and how much the evaluation of the NLP's functions.
 
 The first line is the run's information (as ``nmpc_speed.py`` prints it); the README's table of
 these configurations is ``benchmarks/readme_performance.py``'s rendering of the committed run
@@ -98,12 +101,15 @@ class LiftedNMPC:
         hessian: str = "exact",
         max_iter: int | None = None,
         qp_options: dict | None = None,
+        jit: bool = False,
     ):
         """``hessian``: 'exact' (the Lagrangian's) or 'gauss_newton' (the cost's alone: Eq. 38 is
         quadratic, so it is the constant, positive semi-definite block diagonal of Q and R, given
         to ``sqpmethod`` as its ``hess_lag``; the defects' curvature is dropped). ``max_iter``:
         the SQP iteration limit (default the settings'; Gauss-Newton converges linearly).
-        ``qp_options``: merged into the QP solver's options (e.g. HPIPM's ``inf``)."""
+        ``qp_options``: merged into the QP solver's options (e.g. HPIPM's ``inf``). ``jit``: compile
+        the NLP's functions with the system's C compiler (``gcc -O1``, as the saved compiled solver),
+        which also makes fatrop's own share of a solve measurable (``time_split``)."""
         import casadi as ca
 
         N = self.N = s.horizon
@@ -148,6 +154,9 @@ class LiftedNMPC:
         nx, nu, ngs = [5] * (N + 1), [5] * N + [0], [8] + [4] * (N - 2) + [5, 0]
         struct = {"N": N, "nx": nx, "nu": nu, "ng": ngs}
         opts: dict = {"print_time": False}
+        if jit:
+            opts.update({"jit": True, "compiler": "shell", "jit_options": {"flags": ["-O1"], "verbose": False}})
+        self.plugin = plugin
         if plugin == "fatrop":
             opts.update(
                 {"structure_detection": "manual", **struct, "fatrop": {"print_level": 0, "tol": 1e-8, "max_iter": 100}}
@@ -176,12 +185,14 @@ class LiftedNMPC:
                 opts["hess_lag"] = gauss_newton_hess_lag(ca.vertcat(*w), p, J, self.ng)
             elif hessian != "exact":
                 raise ValueError(f"hessian must be 'exact' or 'gauss_newton', not {hessian!r}")
+        t_build = time.perf_counter()
         self.solver = ca.nlpsol(
             "lifted",
             plugin if plugin == "fatrop" else "sqpmethod",
             {"x": ca.vertcat(*w), "p": p, "f": J, "g": ca.vertcat(*g)},
             opts,
         )
+        self.build_s = time.perf_counter() - t_build
         self.K = lqr_gain(params)
         self.f_np = lambda x, u: dynamics(x, u, params)  # noqa: E731
         self.u_max, self.dt = u_max, dt
@@ -212,9 +223,19 @@ class LiftedNMPC:
         self.times: list[float] = []
         self.iters = 0
         self.failures = 0
+        self.split = dict.fromkeys(FATROP_TIMES, 0.0)
 
     def statistics(self):
         return {"iterations_total": self.iters, "failures": self.failures}
+
+    def time_split(self) -> dict:
+        """fatrop's own account of its solves (seconds per solve, mean): its linear algebra (the
+        Riccati factorisation and solve, ``compute_sd_time``), each function evaluation, and its
+        total; empty for SQP."""
+        n = len(self.times)
+        if self.plugin != "fatrop" or not n:
+            return {}
+        return {k: v / n for k, v in self.split.items()}
 
     def _lqr(self, x) -> float:
         """The controller's fallback and rollout law ``sat(-K x)``."""
@@ -243,6 +264,8 @@ class LiftedNMPC:
         sol = self.solver(**args)
         st = self.solver.stats()
         self.iters += int(st.get("iter_count", 0))
+        for k in FATROP_TIMES:
+            self.split[k] += float(st.get("fatrop", {}).get(k, 0.0))
         ok = bool(st.get("success", False))
         w = np.asarray(sol["x"]).ravel()
         if ok and np.all(np.isfinite(w)):
@@ -264,9 +287,10 @@ class LiftedNMPC:
         )
 
 
-def _emit_row(name, theta0, median_ms, max_ms, iterations, failures, rec, ref) -> None:
+def _emit_row(name, theta0, median_ms, max_ms, iterations, failures, rec, ref, extra=None) -> None:
     """One JSON line of a closed loop ``rec``: its solve times, iterations, failures, outcome and
-    largest pitch difference to the reference run ``ref`` (``reference``: it is that run)."""
+    largest pitch difference to the reference run ``ref`` (``reference``: it is that run), and the
+    entries of ``extra``."""
     n = min(len(rec.x), len(ref.x))
     emit(
         {
@@ -279,6 +303,7 @@ def _emit_row(name, theta0, median_ms, max_ms, iterations, failures, rec, ref) -
             "outcome": rec.outcome,
             "max_theta_diff_rad": float(np.max(np.abs(rec.x[:n, 1] - ref.x[:n, 1]))),
             "reference": rec is ref,
+            **(extra or {}),
         }
     )
 
@@ -310,14 +335,27 @@ def emit(obj: dict) -> None:
         fh.flush()
 
 
+FATROP_TIMES = (
+    "compute_sd_time",
+    "eval_hess_time",
+    "eval_jac_time",
+    "eval_grad_time",
+    "eval_cv_time",
+    "eval_obj_time",
+    "time_total",
+)
+"""fatrop's own timers in ``solver.stats()["fatrop"]`` (s, per solve): ``compute_sd_time`` is its linear
+algebra (the structure-exploiting factorisation and solve of the search direction)."""
+
 CONFIGURATIONS = (
-    # name, plugin, QP solver, Hessian, QP solver options
-    ("lifted_fatrop", "fatrop", None, "exact", None),
-    ("lifted_sqp_hpipm", "sqpmethod", "hpipm", "exact", None),
-    ("lifted_sqp_qrqp", "sqpmethod", "qrqp", "exact", None),
-    ("lifted_sqp_hpipm_gauss_newton", "sqpmethod", "hpipm", "gauss_newton", None),
-    ("lifted_sqp_hpipm_gauss_newton_inf1e4", "sqpmethod", "hpipm", "gauss_newton", {"inf": 1e4}),
-    ("lifted_sqp_qrqp_gauss_newton", "sqpmethod", "qrqp", "gauss_newton", None),
+    # name, plugin, QP solver, Hessian, QP solver options, JIT
+    ("lifted_fatrop", "fatrop", None, "exact", None, False),
+    ("lifted_fatrop_jit", "fatrop", None, "exact", None, True),
+    ("lifted_sqp_hpipm", "sqpmethod", "hpipm", "exact", None, False),
+    ("lifted_sqp_qrqp", "sqpmethod", "qrqp", "exact", None, False),
+    ("lifted_sqp_hpipm_gauss_newton", "sqpmethod", "hpipm", "gauss_newton", None, False),
+    ("lifted_sqp_hpipm_gauss_newton_inf1e4", "sqpmethod", "hpipm", "gauss_newton", {"inf": 1e4}, False),
+    ("lifted_sqp_qrqp_gauss_newton", "sqpmethod", "qrqp", "gauss_newton", None, False),
 )
 """The lifted configurations, run after the controller's default and its Gauss-Newton variant."""
 
@@ -350,7 +388,7 @@ def _run_angle(theta0: float, duration: float, gn_max_iter: int) -> None:
     _emit_controller_row("compact_sqp_qrqp (controller default)", theta0, ref_ctrl, ref, ref)
     gn = compact_gauss_newton(P, u_max, dt, gn_max_iter)
     _emit_controller_row("compact_sqp_qrqp_gauss_newton", theta0, gn, simulate(gn, ODEPlant(P), x0, duration, dt), ref)
-    for name, plugin, qpsol, hessian, qp_options in CONFIGURATIONS:
+    for name, plugin, qpsol, hessian, qp_options, jit in CONFIGURATIONS:
         try:
             c = LiftedNMPC(
                 plugin,
@@ -362,6 +400,7 @@ def _run_angle(theta0: float, duration: float, gn_max_iter: int) -> None:
                 hessian,
                 gn_max_iter if hessian != "exact" else None,
                 qp_options,
+                jit,
             )
             rec = simulate(c, ODEPlant(P), x0, duration, dt)
         except Exception as exc:
@@ -374,7 +413,11 @@ def _run_angle(theta0: float, duration: float, gn_max_iter: int) -> None:
             )
             continue
         t = np.asarray(c.times) * 1e3
-        _emit_row(name, theta0, np.median(t), t.max(), c.iters, c.failures, rec, ref)
+        split = c.time_split()
+        extra = {"build_s": round(c.build_s, 2)} | (
+            {"time_split_ms": {k: v * 1e3 for k, v in split.items()}} if split else {}
+        )
+        _emit_row(name, theta0, np.median(t), t.max(), c.iters, c.failures, rec, ref, extra)
 
 
 if __name__ == "__main__":

@@ -169,6 +169,20 @@ def render_structure(path: Path = STRUCTURE_RESULTS) -> str:
             diff,
         ]
         out.append(f"| {c} | " + " | ".join(cells) + " |")
+    for c in configs:
+        rs = [by[(c, a)] for a in angles if (c, a) in by and "time_split_ms" in by[(c, a)]]
+        if rs:
+            ts = [r["time_split_ms"] for r in rs]
+            evals = [sum(v for k, v in t.items() if k.startswith("eval_")) for t in ts]
+            degs = " / ".join(f"{r['theta0_deg']:g}" for r in rs)
+            built = " / ".join(f"{r['build_s']:.1f}" for r in rs)
+            out.append(
+                f"- {c} ({degs} deg), fatrop's own timers, mean ms per "
+                f"solve: {' / '.join(_fmt(t['time_total']) for t in ts)} in all, of which "
+                f"{' / '.join(_fmt(t['compute_sd_time']) for t in ts)} its linear algebra (`compute_sd_time`) "
+                f"and {' / '.join(_fmt(e) for e in evals)} evaluating the NLP's functions; solver built in "
+                f"{built} s."
+            )
     for e in errors:
         out.append(f"- {e['config']} ({e['theta0_deg']:g} deg) did not build: {e['error'][:160]}")
     return "\n".join(out) + "\n"
