@@ -12,7 +12,8 @@ the substeps) and no disturbance, and checks that the two end states, the plants
 last diagnostics are equal bit for bit. Prints one JSON line per repeat and a summary line (median
 ratio and its spread). In a sample where the disturbance jumps the two loops differ by design: the
 old one split the substeps at the jump, the plant takes equal substeps (``--short-substeps``
-instead prints the measurement behind that change, :func:`short_substep_scan`).
+instead prints the measurement behind that change: :func:`short_substep_scan`, then
+:func:`ratio_check`).
 
 :func:`textbook_make_step` is also the tests' reference (``tests/conftest.py``, fixture
 ``contact_step``): without a jump inside a sample the plant must equal it bit for bit, so change it
@@ -134,9 +135,11 @@ def short_substep_scan() -> None:
             )
 
 
-RATIO_RUNS = ((1e-3, 3e-6), (1e-5, 3e-6), (1e-5, 3e-8))
-"""(max_substep, offset) of the ratio check: the short substep 3e-6 s after 1 ms substeps (ratio about
-300), after 10 us ones (about 3), and 3e-8 s after 10 us ones (about 300 again)."""
+RATIO_RUNS = ((1e-3, 3e-6), (1e-5, 3e-6), (1e-5, 3e-8), (1e-5, 5e-3))
+"""(max_substep, offset) of the ratio check: the short substep 3e-6 s between 1 ms substeps (ratio
+about 300), between 10 us ones (about 3), 3e-8 s between 10 us ones (about 300 again), and 10 us
+substeps with no short one (the pulse 5 ms after the sample edge, on the substep grid up to
+rounding; a control)."""
 
 
 def ratio_check() -> None:
@@ -159,6 +162,7 @@ def ratio_check() -> None:
                     "thetadot_at_1_4_s": float(x[3]),
                     "max_abs_slip_speed": st["max_abs_slip_speed"],
                     "slip_substeps": st["slip_substeps"],
+                    "slip_time_s": st["slip_time_s"],
                     "substeps": st["substeps"],
                 }
             )
@@ -168,7 +172,9 @@ def ratio_check() -> None:
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
     parser.add_argument("--repeats", type=int, default=7)
-    parser.add_argument("--short-substeps", action="store_true", help="run the short-substep scan instead")
+    parser.add_argument(
+        "--short-substeps", action="store_true", help="run the short-substep scan and the ratio check instead"
+    )
     args = parser.parse_args(argv)
     if args.short_substeps:
         short_substep_scan()

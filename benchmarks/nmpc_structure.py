@@ -20,7 +20,8 @@ each in a closed loop from 45 deg on the ODE plant, next to the controller's own
 (:func:`gauss_newton_hess_lag`: the cost's constant Hessian alone, positive semi-definite,
 so HPIPM gets convex QPs), the latter on the compact NLP too. Prints one JSON object per
 configuration (median/max ms per solve, iterations, failures, max pitch difference to the
-controller's default). HPIPM runs once more with ``inf: 1e4`` instead of the interface's
+controller's default; for the lifted configurations the solver's build time, ``build_s``, and for
+fatrop its own timers per solve, ``time_split_ms``). HPIPM runs once more with ``inf: 1e4`` instead of the interface's
 default ``1e8`` for the unbounded variables (``lifted_sqp_hpipm_gauss_newton_inf1e4``): the
 interface gives every variable a box, infinite bounds replaced by ``inf``.
 fatrop runs once more with the NLP's functions compiled (``lifted_fatrop_jit``, ``gcc -O1``), and
@@ -39,9 +40,12 @@ its dimensions to standard output, between them.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
+import os
 import sys
+import tempfile
 import time
 from dataclasses import replace
 
@@ -109,7 +113,8 @@ class LiftedNMPC:
         the SQP iteration limit (default the settings'; Gauss-Newton converges linearly).
         ``qp_options``: merged into the QP solver's options (e.g. HPIPM's ``inf``). ``jit``: compile
         the NLP's functions with the system's C compiler (``gcc -O1``, as the saved compiled solver),
-        which also makes fatrop's own share of a solve measurable (``time_split``)."""
+        in the system's temporary directory (as the controller does: nothing is left in the
+        checkout)."""
         import casadi as ca
 
         N = self.N = s.horizon
@@ -155,7 +160,14 @@ class LiftedNMPC:
         struct = {"N": N, "nx": nx, "nu": nu, "ng": ngs}
         opts: dict = {"print_time": False}
         if jit:
-            opts.update({"jit": True, "compiler": "shell", "jit_options": {"flags": ["-O1"], "verbose": False}})
+            jit_dir = tempfile.gettempdir() + os.sep
+            opts.update(
+                {
+                    "jit": True,
+                    "compiler": "shell",
+                    "jit_options": {"flags": ["-O1"], "verbose": False, "directory": jit_dir},
+                }
+            )
         self.plugin = plugin
         if plugin == "fatrop":
             opts.update(
@@ -186,12 +198,14 @@ class LiftedNMPC:
             elif hessian != "exact":
                 raise ValueError(f"hessian must be 'exact' or 'gauss_newton', not {hessian!r}")
         t_build = time.perf_counter()
-        self.solver = ca.nlpsol(
-            "lifted",
-            plugin if plugin == "fatrop" else "sqpmethod",
-            {"x": ca.vertcat(*w), "p": p, "f": J, "g": ca.vertcat(*g)},
-            opts,
-        )
+        # the JIT build writes its C source into the working directory (see nmpc.py): build there
+        with contextlib.chdir(jit_dir) if jit else contextlib.nullcontext():
+            self.solver = ca.nlpsol(
+                "lifted",
+                plugin if plugin == "fatrop" else "sqpmethod",
+                {"x": ca.vertcat(*w), "p": p, "f": J, "g": ca.vertcat(*g)},
+                opts,
+            )
         self.build_s = time.perf_counter() - t_build
         self.K = lqr_gain(params)
         self.f_np = lambda x, u: dynamics(x, u, params)  # noqa: E731
@@ -264,8 +278,12 @@ class LiftedNMPC:
         sol = self.solver(**args)
         st = self.solver.stats()
         self.iters += int(st.get("iter_count", 0))
-        for k in FATROP_TIMES:
-            self.split[k] += float(st.get("fatrop", {}).get(k, 0.0))
+        if self.plugin == "fatrop":
+            missing = [k for k in FATROP_TIMES if k not in st.get("fatrop", {})]
+            if missing:
+                raise KeyError(f"fatrop's stats lack {missing} (a CasADi version with other timer names?)")
+            for k in FATROP_TIMES:
+                self.split[k] += float(st["fatrop"][k])
         ok = bool(st.get("success", False))
         w = np.asarray(sol["x"]).ravel()
         if ok and np.all(np.isfinite(w)):

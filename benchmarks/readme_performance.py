@@ -139,7 +139,9 @@ def _run_line(info: dict, path: Path) -> str:
 def render_structure(path: Path = STRUCTURE_RESULTS) -> str:
     """The table of ``benchmarks/nmpc_structure.py``'s run: per configuration and angle the median
     and largest solve time, SQP (fatrop: interior-point) iterations and failures of the closed
-    loop, and its largest pitch difference to the controller's default."""
+    loop, and its largest pitch difference to the controller's default; below it, for each fatrop
+    row, fatrop's own timers per solve (total, linear algebra, function evaluations) and the build
+    time."""
     info, rows, _, errors = read(path)
     angles = list(dict.fromkeys(r["theta0_deg"] for r in rows))
     by = {(r["config"], r["theta0_deg"]): r for r in rows}

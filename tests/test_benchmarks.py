@@ -174,3 +174,32 @@ def test_the_plant_loop_benchmarks_check_their_loops_bit_for_bit(capsys):
     contact.candidate_step = off_by_a_hair
     assert contact.main(["--repeats", "1"]) == 1
     assert "the loops differ" in capsys.readouterr().out
+
+
+def test_the_structure_table_renders_fatrops_own_timers(tmp_path):
+    """A synthetic run: the line below the table gives fatrop's total, its linear algebra and the sum
+    of its five evaluation timers (per solve, ms), per angle, and the build time; a row without
+    timers (SQP) gets no such line."""
+    import json
+
+    readme = load_file("benchmarks/readme_performance.py")
+    readme.REPO = tmp_path
+    info = {"run": True, "command": "python benchmarks/nmpc_structure.py", "date_utc": "2026-12-20 00:00"}
+    info |= {"cpu": "x", "cores": 2, "load_average_1min_at_start": 0.1, "casadi": "3.8.2"}
+    split = {"compute_sd_time": 2.0, "time_total": 5.0, "eval_hess_time": 1.0, "eval_jac_time": 0.5}
+    split |= {"eval_grad_time": 0.25, "eval_cv_time": 0.125, "eval_obj_time": 0.0625}
+    base = {"max_ms": 9.0, "iterations": 10, "failures": 0, "outcome": "completed", "max_theta_diff_rad": 1e-9}
+    lines = [info]
+    for theta0 in (45.0, 35.0):
+        lines.append({"config": "default", "theta0_deg": theta0, "median_ms": 3.0, **base, "reference": True})
+        lines.append({"config": "fat", "theta0_deg": theta0, "median_ms": 6.0, **base, "reference": False})
+        lines[-1] |= {"build_s": 29.84 if theta0 == 45.0 else 21.8, "time_split_ms": split}
+    path = tmp_path / "run.jsonl"
+    path.write_text("".join(json.dumps(x) + "\n" for x in lines))
+    out = readme.render_structure(path).splitlines()
+    timer_lines = [x for x in out if "fatrop's own timers" in x]
+    assert timer_lines == [
+        "- fat (45 / 35 deg), fatrop's own timers, mean ms per solve: 5.00 / 5.00 in all, of which "
+        "2.00 / 2.00 its linear algebra (`compute_sd_time`) and 1.94 / 1.94 evaluating the NLP's "
+        "functions; solver built in 29.8 / 21.8 s."
+    ]

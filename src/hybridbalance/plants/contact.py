@@ -56,9 +56,10 @@ Notes
   boundary. Until 2026-12-20 the substeps were split at the jumps; a jump close to a sample edge
   then made one substep much shorter than the one before it, and after such a substep Chipmunk
   reported slip that was not there and, for the shortest, a pitch response a quarter of the ODE
-  plant's. Runs show that it follows the ratio of consecutive substep lengths, not the length:
-  Chipmunk's ``cpSpaceStep`` scales the impulses it carries over from the last step by
-  ``dt / prev_dt``; that this scaling is the path to the slip is a conjecture. Measured, and the
+  plant's. Runs suggest that whether the slip crosses the threshold depends on the ratio of
+  consecutive substep lengths; Chipmunk's ``cpSpaceStep`` scales the impulses it carries over
+  from the last step by ``dt / prev_dt``, and that this scaling is the path to the slip is a
+  conjecture. Measured, and the
   numbers: README, "The contact plant's equal substeps" (``python benchmarks/contact_step.py
   --short-substeps``).
 """
@@ -251,7 +252,7 @@ class ContactPlant:
         """Advance by ``dt`` with the single-wheel torque ``u`` held, in equal substeps <= ``max_substep``.
 
         A substep in which the disturbance jumps gets the force's mean over the substep, so the
-        impulse is exact; the substeps are not split at the jump, as the ODE plant's are, because
+        impulse is kept up to rounding; the substeps are not split at the jump, as the ODE plant's are, because
         Chipmunk reports slip that is not there after a short substep (module docstring, "Equal
         substeps").
         """
