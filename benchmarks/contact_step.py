@@ -25,9 +25,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import statistics
 import sys
-import time
 
 import numpy as np
 
@@ -93,6 +91,16 @@ def candidate_step(plant: ContactPlant, u: float, dt: float, disturbance) -> np.
     return plant.make_step(u, dt, disturbance)
 
 
+def _pulse_run(step, pulse, max_substep: float = 1e-3) -> tuple[np.ndarray, dict]:
+    """The scans' run: the plant at rest on mu = 1, no torque, 70 samples (to 1.4 s) of ``step`` under
+    ``pulse``; the end state and the plant's statistics."""
+    plant = ContactPlant(Parameters(), mu=1.0, max_substep=max_substep)
+    plant.reset([0.0, 0.0, 0.0, 0.0])
+    for _ in range(70):
+        x = step(plant, 0.0, DT, pulse)
+    return x, plant.statistics()
+
+
 SHORT_SUBSTEP_OFFSETS = (0.0, 1e-12, 1e-9, 1e-7, 1e-6, 3e-6, 1e-5, 3e-5, 6.5e-5, 1e-4, 3e-4, 1e-3, 5e-3)
 """Onsets of the scan's pulse after the sample edge at 1 s (s); 6.5e-5 s is the Monte-Carlo's shortest."""
 
@@ -116,11 +124,7 @@ def short_substep_scan() -> None:
         for _ in range(70):
             x_ode = ode.make_step(0.0, DT, pulse)
         for name, step in (("split_at_edges", textbook_make_step), ("equal_substeps", candidate_step)):
-            plant = ContactPlant(Parameters(), mu=1.0)
-            plant.reset([0.0, 0.0, 0.0, 0.0])
-            for _ in range(70):
-                x = step(plant, 0.0, DT, pulse)
-            st = plant.statistics()
+            x, st = _pulse_run(step, pulse)
             print(
                 json.dumps(
                     {
@@ -147,12 +151,7 @@ def ratio_check() -> None:
     substep before it: the scan's pulse at three (max_substep, offset) pairs, the old loop only; one
     JSON line each."""
     for max_substep, s in RATIO_RUNS:
-        plant = ContactPlant(Parameters(), mu=1.0, max_substep=max_substep)
-        plant.reset([0.0, 0.0, 0.0, 0.0])
-        pulse = make_disturbance("pulse", 20.0, 1.0 + s, 0.1)
-        for _ in range(70):
-            x = textbook_make_step(plant, 0.0, DT, pulse)
-        st = plant.statistics()
+        x, st = _pulse_run(textbook_make_step, make_disturbance("pulse", 20.0, 1.0 + s, 0.1), max_substep)
         print(
             json.dumps(
                 {
@@ -180,48 +179,20 @@ def main(argv: list[str]) -> int:
         short_substep_scan()
         ratio_check()
         return 0
-    ratios = []
-    for rep in range(args.repeats):
-        order = [("baseline", textbook_make_step), ("candidate", candidate_step)]
-        if rep % 2:
-            order.reverse()
-        times, ends = {}, {}
-        for name, fn in order:
-            t = time.perf_counter()
-            ends[name] = run(fn)
-            times[name] = time.perf_counter() - t
-        (xb, sb, ib), (xc, sc, ic) = ends["baseline"], ends["candidate"]
-        if not (np.array_equal(xb, xc) and sb == sc and ib == ic):
-            print(
-                json.dumps(
-                    {"error": "the loops differ", "baseline": [xb.tolist(), sb, ib], "candidate": [xc.tolist(), sc, ic]}
-                )
-            )
-            return 1
-        ratios.append(times["baseline"] / times["candidate"])
-        print(
-            json.dumps(
-                {
-                    "repeat": rep,
-                    "first": order[0][0],
-                    **{f"{k}_s": round(v, 4) for k, v in times.items()},
-                    "ratio": round(ratios[-1], 2),
-                    "slip_substeps": sc["slip_substeps"],
-                }
-            )
-        )
-    print(
-        json.dumps(
-            {
-                "substeps_per_repeat": SAMPLES * round(DT / 1e-3),
-                "median_ratio": round(statistics.median(ratios), 2),
-                "min_ratio": round(min(ratios), 2),
-                "max_ratio": round(max(ratios), 2),
-                "bitwise_equal": True,
-            }
-        )
+    from plant_step import alternating_repeats  # a sibling script: importable when this one runs as a script
+
+    def same(b, c):
+        return np.array_equal(b[0], c[0]) and b[1:] == c[1:]
+
+    return alternating_repeats(
+        args.repeats,
+        lambda: run(textbook_make_step),
+        lambda: run(candidate_step),
+        same,
+        lambda r: [r[0].tolist(), r[1], r[2]],
+        SAMPLES * round(DT / 1e-3),
+        lambda r: {"slip_substeps": r[1]["slip_substeps"]},
     )
-    return 0
 
 
 if __name__ == "__main__":

@@ -82,40 +82,32 @@ def _candidate(x, p, options):
     return x
 
 
-def main(argv: list[str]) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
-    parser.add_argument("--repeats", type=int, default=7)
-    args = parser.parse_args(argv)
-    p, options = Parameters(), ModelOptions()
-    x0 = [0.0, math.radians(45.0), 0.0, 0.0]
+def alternating_repeats(repeats: int, baseline, candidate, same, as_json, substeps: int, extra=None) -> int:
+    """The side-by-side measurement of both plant-loop benchmarks: ``repeats`` times run
+    ``baseline()`` and ``candidate()`` (no arguments, each returning its run's result), alternating
+    which goes first, and print one JSON line per repeat (times, ratio, and ``extra(candidate's
+    result)``) and a summary line (median ratio and its spread; ``substeps`` per repeat). If
+    ``same(baseline's result, candidate's)`` fails, print both results (``as_json``) and return 1."""
     ratios = []
-    for rep in range(args.repeats):
-        order = [("baseline", _baseline), ("candidate", _candidate)]
+    for rep in range(repeats):
+        order = [("baseline", baseline), ("candidate", candidate)]
         if rep % 2:
             order.reverse()
         times, ends = {}, {}
         for name, fn in order:
             t = time.perf_counter()
-            ends[name] = fn(list(x0), p, options)
+            ends[name] = fn()
             times[name] = time.perf_counter() - t
-        if ends["baseline"] != ends["candidate"]:
-            print(json.dumps({"error": "end states differ", **ends}))
+        if not same(ends["baseline"], ends["candidate"]):
+            print(json.dumps({"error": "the loops differ", **{k: as_json(v) for k, v in ends.items()}}))
             return 1
         ratios.append(times["baseline"] / times["candidate"])
-        print(
-            json.dumps(
-                {
-                    "repeat": rep,
-                    "first": order[0][0],
-                    **{f"{k}_s": round(v, 4) for k, v in times.items()},
-                    "ratio": round(ratios[-1], 2),
-                }
-            )
-        )
+        line = {"repeat": rep, "first": order[0][0], **{f"{k}_s": round(v, 4) for k, v in times.items()}}
+        print(json.dumps({**line, "ratio": round(ratios[-1], 2), **(extra(ends["candidate"]) if extra else {})}))
     print(
         json.dumps(
             {
-                "substeps_per_repeat": SAMPLES * SUBSTEPS,
+                "substeps_per_repeat": substeps,
                 "median_ratio": round(statistics.median(ratios), 2),
                 "min_ratio": round(min(ratios), 2),
                 "max_ratio": round(max(ratios), 2),
@@ -124,6 +116,22 @@ def main(argv: list[str]) -> int:
         )
     )
     return 0
+
+
+def main(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
+    parser.add_argument("--repeats", type=int, default=7)
+    args = parser.parse_args(argv)
+    p, options = Parameters(), ModelOptions()
+    x0 = [0.0, math.radians(45.0), 0.0, 0.0]
+    return alternating_repeats(
+        args.repeats,
+        lambda: _baseline(list(x0), p, options),
+        lambda: _candidate(list(x0), p, options),
+        lambda b, c: b == c,
+        lambda x: x,
+        SAMPLES * SUBSTEPS,
+    )
 
 
 if __name__ == "__main__":

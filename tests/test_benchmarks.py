@@ -156,10 +156,12 @@ def test_readme_performance_names_the_stale_block(tmp_path, capsys):
     assert "nmpc_structure" in err and "nmpc_speed" not in err
 
 
-def test_the_plant_loop_benchmarks_check_their_loops_bit_for_bit(capsys):
+def test_the_plant_loop_benchmarks_check_their_loops_bit_for_bit(capsys, monkeypatch):
     """plant_step.py and contact_step.py: one repeat each runs both loops, finds them equal and says
     so in the summary line; a loop that differs makes the script exit 1 with the two results."""
     import json
+
+    monkeypatch.syspath_prepend(str(REPO / "benchmarks"))  # contact_step imports its sibling, as a script
 
     for path in ("benchmarks/plant_step.py", "benchmarks/contact_step.py"):
         module = load_file(path)

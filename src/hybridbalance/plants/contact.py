@@ -259,7 +259,7 @@ class ContactPlant:
         t0, t1 = self.t, self.t + dt
         n = max(1, math.ceil((t1 - t0) / self.settings.max_substep - 1e-9))
         h = (t1 - t0) / n
-        edges = sorted(b for b in disturbance.breakpoints() if t0 < b < t1)
+        edges = [b for b in disturbance.breakpoints() if t0 < b < t1]  # substep_forces sorts them
         if edges:
             forces = substep_forces(disturbance, t0, t1, n, edges)
         else:
