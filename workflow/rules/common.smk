@@ -24,6 +24,17 @@ if not scheduler_patch.apply():
         file=sys.stderr,
     )
 
+# A script job's preamble unpickles Snakemake's job object, which imports Snakemake into every job
+# (about 0.1 CPU-s each, script_preamble.py); with the patch, a plain object with the same values.
+import script_preamble
+
+if not script_preamble.apply():
+    print(
+        "workflow/rules/script_preamble.py: this Snakemake's PythonScript.generate_preamble is not "
+        "the one the patch was written for; script jobs get Snakemake's own preamble",
+        file=sys.stderr,
+    )
+
 # JSON Schema lets NaN through every bound (comparisons with NaN are false): reject non-finite
 # numbers anywhere in the config first, naming the key.
 reject_non_finite(config, "config")

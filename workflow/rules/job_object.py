@@ -1,0 +1,72 @@
+"""The ``snakemake`` object of a script job, without Snakemake (see script_preamble.py).
+
+A script job finds its files and values in a global ``snakemake``. Snakemake's own object is a
+``snakemake.iocontainers.Snakemake``, and unpickling it imports Snakemake into the job. This one
+holds the same values in plain Python: :class:`Names` for the named lists (``input``, ``output``,
+``log``, ``params``, ``wildcards``, ``resources``), with Snakemake's access rules (by position, by
+name as attribute or key, a name given a list as a list), and the scalars as they are. It imports
+nothing, so a job pays only for its own imports.
+"""
+
+from __future__ import annotations
+
+__all__ = ["Names", "Job"]
+
+
+class Names(list):
+    """A list whose items, or runs of items, have names, as Snakemake's ``Namedlist``.
+
+    ``names`` maps a name to ``(index, end)``: ``end`` None names the item at ``index`` (its
+    attribute is that item), otherwise the slice ``[index:end]`` (its attribute is a
+    :class:`Names` of that slice, even of one item).
+    """
+
+    def __init__(self, items=(), names=()):
+        super().__init__(items)
+        self._names: dict[str, tuple[int, int | None]] = dict(names)
+
+    def __getattr__(self, name):
+        # only called for names that are not attributes; _names is looked up in __dict__ so that
+        # unpickling (which asks for __setstate__ before _names is set) does not recurse
+        names = self.__dict__.get("_names", {})
+        if name.startswith("__") or name not in names:
+            raise AttributeError(f"no item named {name!r} in this job's list; its names: {sorted(names)}")
+        index, end = names[name]
+        return self[index] if end is None else Names(self[index:end])
+
+    def __getitem__(self, key):
+        if isinstance(key, str):
+            return getattr(self, key)
+        return super().__getitem__(key)
+
+    def keys(self):
+        return self._names.keys()
+
+    def items(self):
+        for name in self._names:
+            yield name, getattr(self, name)
+
+    def get(self, key, default=None):
+        return getattr(self, key) if key in self._names else default
+
+    def __str__(self):
+        return " ".join(map(str, self))
+
+
+class Job:
+    """A script job's ``snakemake``: the attributes of Snakemake's object that scripts read."""
+
+    def __init__(
+        self, input, output, params, wildcards, threads, resources, log, config, rule, bench_iteration, scriptdir
+    ):
+        self.input = input
+        self.output = output
+        self.params = params
+        self.wildcards = wildcards
+        self.threads = threads
+        self.resources = resources
+        self.log = log
+        self.config = config
+        self.rule = rule
+        self.bench_iteration = bench_iteration
+        self.scriptdir = scriptdir
