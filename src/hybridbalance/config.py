@@ -20,7 +20,6 @@ from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any, TypeVar
 
-import yaml
 
 from hybridbalance.errors import ConfigError
 
@@ -56,6 +55,8 @@ def merge_mappings(base: Mapping[str, Any], override: Mapping[str, Any]) -> dict
 
 
 def _read_yaml(path: Path) -> dict[str, Any]:
+    import yaml  # here, not at the top: a job gets its config as a mapping and reads no YAML
+
     if not path.is_file():
         raise ConfigError(f"{path}: config file not found")
     try:
@@ -122,6 +123,8 @@ def validate_config(
 def _schema(path: str, required: bool) -> dict[str, Any]:
     """The schema file, parsed once per process (a job or the CLI validates several times) with
     libyaml's parser where PyYAML has it: 0.05 s instead of 0.4 s for this 30 kB file."""
+    import yaml
+
     schema = yaml.load(Path(path).read_text(), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
     return schema if required else _without_required(schema)
 
