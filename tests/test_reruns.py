@@ -454,6 +454,15 @@ def test_every_job_imported_only_its_declared_code_inputs(work):
         assert all(f.startswith("src/hybridbalance/") for f in r["imported"]), r["imported"]
 
 
+def test_no_script_job_imported_snakemake(work):
+    # workflow/rules/script_preamble.py: a job's `snakemake` is a plain object, so no job of the
+    # cold run imports Snakemake (the records of the test above, one per job)
+    records = import_records(work)
+    assert records
+    for r in records:
+        assert not r["snakemake_modules"], f"{r['rule']} {r['wildcards']} imported {r['snakemake_modules'][:5]}"
+
+
 def _reversed_keys(value):
     if isinstance(value, dict):
         return {k: _reversed_keys(value[k]) for k in reversed(list(value))}

@@ -8,15 +8,18 @@ import json
 import pickle
 import subprocess
 import sys
+import types
 
+import numpy as np
 import pytest
 from pipeline_helpers import REPO
+from snakemake.io import IOFile
 from snakemake.iocontainers import InputFiles, Log, OutputFiles, Params, ResourceList, Wildcards
 from snakemake.script import PythonScript
 from snakemake.sourcecache import LocalSourceFile
 
 sys.path.insert(0, str(REPO / "workflow" / "rules"))
-import job_object  # noqa: E402
+import hybridbalance_job  # noqa: E402
 import script_preamble  # noqa: E402
 
 # what a script may read from `snakemake`, dumped as JSON (run after the preamble)
@@ -32,6 +35,7 @@ def named(nl):
         "items()": [[k, repr(v)] for k, v in nl.items()],
         "get_missing": repr(nl.get("no_such_name", "default")),
         "str": str(nl),
+        "same_object": all(getattr(nl, k) is getattr(nl, k) for k in nl.keys()),
     }
 s = snakemake
 print(json.dumps({
@@ -43,13 +47,17 @@ print(json.dumps({
 """
 
 
-def _job_arguments(tmp_path):
-    input_ = InputFiles(["in/a.csv", "in/b.csv", "in/c.csv", "in/d.json", "in/solver.casadi"])
+def _job_arguments(tmp_path, config=None):
+    files = ["in/a.csv", "in/b.csv", "in/c.csv", "in/d.json", "in/solver.casadi"]
+    input_ = InputFiles([IOFile(f, rule=None) for f in files])  # what a job's inputs are
     input_._set_name("table", 0)
     input_._set_name("trajectories", 1, end=3)  # a name given a list
     input_._set_name("one_of_list", 3, end=4)  # a list of one item stays a list
     input_._set_name("solver", 4)
-    output = OutputFiles(["out/t.csv", "out/t.json"])
+    input_._set_name("no_solver", 5, end=5)  # an empty list (an LQR job's solver input)
+    input_._set_name("index", 0)  # the two names Snakemake lets shadow list methods
+    input_._set_name("sort", 1)
+    output = OutputFiles([IOFile("out/t.csv", rule=None), IOFile("out/t.json", rule=None)])
     output._set_name("trajectory", 0)
     output._set_name("meta", 1)
     params = Params([{"a": 1.5, "b": [0.1, None, True]}, 80.0, "text", (1, 2)])
@@ -65,7 +73,7 @@ def _job_arguments(tmp_path):
     resources._set_name("tmpdir", 2)
     log = Log(["logs/x.log"])
     script = tmp_path / "scripts" / "job.py"
-    script.parent.mkdir()
+    script.parent.mkdir(exist_ok=True)
     return dict(
         path=LocalSourceFile(str(script)),
         cache_path=None,
@@ -78,7 +86,7 @@ def _job_arguments(tmp_path):
         threads=2,
         resources=resources,
         log=log,
-        config={"simulation": {"sample_time": 0.02}},
+        config={"simulation": {"sample_time": 0.02}} if config is None else config,
         rulename="threshold_run",
         conda_env=None,
         container_img=None,
@@ -107,22 +115,67 @@ def _run(preamble, tmp_path, name):
     return json.loads(done.stdout)
 
 
-def test_plain_job_reads_as_snakemakes_and_imports_no_snakemake(tmp_path):
-    args = _job_arguments(tmp_path)
+def _compare(args, tmp_path):
     theirs = _run(PythonScript.generate_preamble(**args), tmp_path, "theirs")
     cls = _copy_of_script_class()
     assert script_preamble.apply(cls)
     preamble = cls.generate_preamble(**args)
-    assert "job_object" in preamble and "snakemake.iocontainers" not in preamble
+    assert "hybridbalance_job" in preamble
     ours = _run(preamble, tmp_path, "ours")
     assert theirs["imports_snakemake"] and not ours["imports_snakemake"]
     for key in ("lists", "scalars", "file"):
         assert ours[key] == theirs[key], key
+    return ours
+
+
+def test_plain_job_reads_as_snakemakes_and_imports_no_snakemake(tmp_path):
+    args = _job_arguments(tmp_path)
+    ours = _compare(args, tmp_path)
+    cls = _copy_of_script_class()
+    script_preamble.apply(cls)
+    assert "snakemake.iocontainers" not in cls.generate_preamble(**args)
     assert ours["file"] == "/the/script.py"  # Snakemake's __file__ override is kept
-    assert ours["lists"]["input"]["attributes"]["one_of_list"] == "['in/d.json']"
+    inputs = ours["lists"]["input"]["attributes"]
+    assert inputs["one_of_list"] == "['in/d.json']" and inputs["no_solver"] == "[]"
+    assert inputs["index"] == "'in/a.csv'" and inputs["sort"] == "'in/b.csv'"
+    assert ours["lists"]["input"]["same_object"]
 
 
-def test_patched_preamble_is_snakemakes_up_to_the_job_object(tmp_path):
+def test_the_tail_of_the_preamble_inside_the_config_is_data(tmp_path):
+    """The text after Snakemake's pickle, as a config value: pickled as is, so it occurs inside
+    the bytes literal too; the splice takes the occurrence that closes the literal."""
+    config = {"note": script_preamble.TAIL, "again": [script_preamble.TAIL + "')", "b'"]}
+    assert (
+        PythonScript.generate_preamble(**_job_arguments(tmp_path, config)).count(script_preamble.TAIL) == 3
+    )  # twice in the pickle
+    ours = _compare(_job_arguments(tmp_path, config), tmp_path)
+    assert script_preamble.TAIL in ours["scalars"][1]
+
+
+def test_a_param_snakemake_converts_keeps_snakemakes_preamble(tmp_path):
+    args = _job_arguments(tmp_path)
+    args["params"] = Params([np.arange(3.0)])
+    args["params"]._set_name("array", 0)
+    cls = _copy_of_script_class()
+    script_preamble.apply(cls)
+    assert cls.generate_preamble(**args) == PythonScript.generate_preamble(**args)
+
+
+def test_snakemakes_script_class_routes_through_the_patch(tmp_path, monkeypatch):
+    """PythonScript.get_preamble (what a job's script is written with) calls the patched static
+    method: the real class, patched for this test only."""
+    monkeypatch.setattr(PythonScript, "generate_preamble", PythonScript.__dict__["generate_preamble"])
+    assert script_preamble.apply()
+    args = _job_arguments(tmp_path)
+    names = {"input_": "input", "rulename": "rulename"}
+    job = types.SimpleNamespace(**{names.get(k, k): v for k, v in args.items() if k != "preamble_addendum"})
+    preamble = PythonScript.get_preamble(job)
+    assert "hybridbalance_job" in preamble and "snakemake.iocontainers" not in preamble
+    ours = _run(preamble, tmp_path, "routed")
+    assert not ours["imports_snakemake"] and ours["lists"]["wildcards"]["attributes"]["mass"] == "'0.80'"
+
+
+def test_patched_preamble_is_snakemakes_up_to_the_job(tmp_path):
     args = _job_arguments(tmp_path)
     theirs = PythonScript.generate_preamble(**args)
     cls = _copy_of_script_class()
@@ -164,22 +217,21 @@ def test_a_preamble_of_another_form_is_left_as_written(tmp_path):
 
 
 def test_names_follow_namedlist_rules():
-    names = job_object.Names(["a", "b", "c"], {"first": (0, None), "rest": (1, 3)})
+    names = hybridbalance_job.Names(["a", "b", "c"], {"first": (0, None), "rest": (1, 3), "index": (2, None)})
     assert names.first == "a" and names["first"] == "a"
-    assert names.rest == ["b", "c"] and isinstance(names.rest, job_object.Names)
+    assert names.rest == ["b", "c"] and isinstance(names.rest, hybridbalance_job.Names)
     assert names[1] == "b" and names[1:] == ["b", "c"]
     assert names.get("missing", 0) == 0 and names.get("first") == "a"
-    assert list(names.keys()) == ["first", "rest"] and dict(names.items())["first"] == "a"
+    assert list(names.keys()) == ["first", "rest", "index"] and dict(names.items())["first"] == "a"
+    assert names.index == "c" and names.rest is names.rest
     assert str(names) == "a b c"
-    with pytest.raises(AttributeError, match=r"no item named 'missing'.*\['first', 'rest'\]"):
+    with pytest.raises(AttributeError, match=r"no item named 'missing'.*\['first', 'index', 'rest'\]"):
         names.missing  # noqa: B018
     again = pickle.loads(pickle.dumps(names, protocol=4))
-    assert again == names and again.rest == ["b", "c"] and again.first == "a"
+    assert again == names and again.rest == ["b", "c"] and again.first == "a" and again.index == "c"
 
 
-def test_pipeline_snakemake_is_patched():
-    """The pinned Snakemake's PythonScript is patched by the workflow (common.smk applies it)."""
-    text = (REPO / "workflow" / "rules" / "common.smk").read_text()
-    assert "script_preamble.apply()" in text
-    cls = _copy_of_script_class()
-    assert script_preamble.apply(cls), "the pinned Snakemake's generate_preamble changed form"
+def test_pinned_snakemake_has_the_form_the_patch_replaces():
+    """apply() accepts the pinned Snakemake's generate_preamble (the pipeline tests check that no
+    job of a real run imports Snakemake: test_reruns.py)."""
+    assert script_preamble.apply(_copy_of_script_class()), "the pinned Snakemake's generate_preamble changed form"

@@ -20,7 +20,6 @@ from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any, TypeVar
 
-
 from hybridbalance.errors import ConfigError
 
 __all__ = [

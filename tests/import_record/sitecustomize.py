@@ -4,7 +4,8 @@ Python imports ``sitecustomize`` at start-up from ``sys.path``; the shared cold 
 tests (pipeline_helpers.shared_cold_run) puts this directory on ``PYTHONPATH`` and names a directory
 in ``HYBRIDBALANCE_IMPORT_RECORD``. At the exit of a script job (a process whose ``__main__`` holds
 Snakemake's ``snakemake`` object) this writes one JSON file there: the rule, its wildcards, its
-declared ``code`` inputs and the source files of the ``hybridbalance`` modules the job imported.
+declared ``code`` inputs, the source files of the ``hybridbalance`` modules the job imported and
+the Snakemake modules it imported (none: workflow/rules/script_preamble.py).
 Other processes (Snakemake itself) write nothing.
 """
 
@@ -30,6 +31,7 @@ def _record():
         "wildcards": dict(smk.wildcards.items()),
         "code": list(getattr(smk.input, "code", [])),
         "imported": imported,
+        "snakemake_modules": sorted(n for n in sys.modules if n == "snakemake" or n.startswith("snakemake.")),
     }
     with open(os.path.join(_DIR, f"{smk.rule}-{os.getpid()}.json"), "w") as fh:
         json.dump(record, fh, indent=1)

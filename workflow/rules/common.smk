@@ -25,7 +25,7 @@ if not scheduler_patch.apply():
     )
 
 # A script job's preamble unpickles Snakemake's job object, which imports Snakemake into every job
-# (about 0.1 CPU-s each, script_preamble.py); with the patch, a plain object with the same values.
+# (measured 0.07-0.28 CPU-s a job, script_preamble.py); with the patch, a plain object with the same values.
 import script_preamble
 
 if not script_preamble.apply():

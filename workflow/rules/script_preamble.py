@@ -3,21 +3,28 @@
 Snakemake runs a ``script:`` job as a copy of the script behind a one-line preamble that unpickles
 the job's ``snakemake`` object, a ``snakemake.iocontainers.Snakemake``, and then imports Snakemake's
 logger and that class. Unpickling it imports Snakemake into the job (its package, which imports
-asyncio, subprocess and its io and logging modules). Measured (2026-12-20, 2 cores, idle; a
-threshold job's preamble, `/usr/bin/time`, 5 repeats): the preamble alone 0.21-0.31 CPU-s against
-0.02 for an empty Python; on top of a hybrid job's own imports 0.47-0.61 against 0.41-0.50 CPU-s
-(6 alternating pairs). Every one of the default target's 162 jobs pays it.
+asyncio, subprocess and its io and logging modules). Measured (2026-12-20, 2 cores, idle;
+`/usr/bin/time`, user + system): a threshold job's preamble alone 0.21-0.28 CPU-s (5 repeats)
+against 0.02 for an empty Python, and 0.05 with this patch (3 repeats); on top of a hybrid job's
+own imports 0.53-0.58 against 0.42-0.47 CPU-s (6 alternating pairs). Every one of the default
+target's 162 jobs paid it.
 
 :func:`apply` wraps ``PythonScript.generate_preamble``: Snakemake writes its preamble as before, and
 the wrapper replaces the pickled ``Snakemake`` object and the two imports after it by a pickled
-:class:`job_object.Job` holding the same values (input, output and log as plain strings, as
+:class:`hybridbalance_job.Job` holding the same values (input, output and log as plain strings, as
 Snakemake stores them; params, wildcards, resources, threads, config, rule, bench_iteration and
-scriptdir as they are), with this directory on the job's path so that ``job_object`` (which imports
-nothing) is found. The rest of the preamble (the search path, a ``shell_exec`` resource, the
-``__file__`` override) stays Snakemake's. What a script reads from ``snakemake`` is the same
-(``tests/test_script_preamble.py`` compares every name and position with Snakemake's object); what
-it cannot read any more is Snakemake's methods (``log_fmt_shell``, ``report_href``), which no
-script here calls. A preamble of another form (another Snakemake) is left as Snakemake wrote it.
+scriptdir as they are), with this directory on the job's path so that ``hybridbalance_job`` (which
+imports nothing) is found. The rest of the preamble (the search path, a ``shell_exec`` resource,
+the ``__file__`` override) stays Snakemake's. What a script reads from ``snakemake`` is the same
+(``tests/test_script_preamble.py`` compares every name and position with Snakemake's object).
+
+Snakemake's own preamble is kept, unchanged, for a job with a param that Snakemake converts before
+pickling (a pandas, NumPy or polars object: it passes their contents and rebuilds them in the job),
+and for a preamble of another form (another Snakemake). What a script can no longer use: the
+preamble's globals ``logger`` and ``Snakemake``, the object's methods (``log_fmt_shell``,
+``report_href``), hashing a list (``hash(snakemake.input)``), and the guards that make an unnamed
+``.index``/``.sort`` raise; no script here uses any of them. A job with a ``shell_exec`` resource
+still imports Snakemake (that line of the preamble needs it).
 
 Neither file is a code input of the rules (common.smk: ``code``): like Snakemake's own preamble,
 they pass the job its values and do not compute with them.
@@ -25,19 +32,23 @@ they pass the job its values and do not compute with them.
 
 from __future__ import annotations
 
+import ast
 import inspect
 import os
 import pickle
 
-from job_object import Job, Names
+from hybridbalance_job import Job, Names
 
-__all__ = ["apply", "plain_job", "PATCHED", "LOAD", "TAIL"]
+__all__ = ["apply", "plain_job", "splice", "PATCHED", "LOAD", "TAIL"]
 
 PATCHED = "_hybridbalance_plain_job"
 LOAD = "snakemake = pickle.loads("
 """Where Snakemake's preamble unpickles the job's object..."""
 TAIL = ");from snakemake.logging import logger;from snakemake.iocontainers import Snakemake;"
-"""...and what follows the pickle in it (CPython's repr of bytes never contains this)."""
+"""...and what follows the pickle in it. The pickle's bytes may contain this text too (a string
+in the config), so :func:`splice` takes the first occurrence that closes a whole bytes literal."""
+CONVERTED_PARAMS = ("pandas", "numpy", "polars")
+"""Top-level packages of the params Snakemake converts before pickling (``_safely_store_params``)."""
 _NEEDED = ("path", "input_", "output", "params", "wildcards", "threads", "resources", "log", "config")
 _NEEDED += ("rulename", "bench_iteration")
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -49,8 +60,11 @@ def _names(named_list, items=None) -> Names:
 
 def plain_job(
     path, input_, output, params, wildcards, threads, resources, log, config, rulename, bench_iteration
-) -> Job:
-    """The values Snakemake's ``Snakemake`` object would hold for this job, as a :class:`Job`."""
+) -> Job | None:
+    """The values Snakemake's ``Snakemake`` object would hold for this job, as a :class:`Job`;
+    None for a job with a param Snakemake converts (:data:`CONVERTED_PARAMS`)."""
+    if any(type(v).__module__.partition(".")[0] in CONVERTED_PARAMS for v in params):
+        return None
     return Job(
         input=_names(input_, list(input_._plainstrings())),
         output=_names(output, list(output._plainstrings())),
@@ -64,6 +78,27 @@ def plain_job(
         bench_iteration=bench_iteration,
         scriptdir=path.get_basedir().get_path_or_uri(secret_free=True),
     )
+
+
+def splice(preamble: str, job: Job) -> str | None:
+    """``preamble`` with ``job`` unpickled in place of Snakemake's object and imports; None when
+    it has no ``LOAD <bytes literal> TAIL``."""
+    start = preamble.find(LOAD)
+    if start < 0:
+        return None
+    begin = start + len(LOAD)
+    end = preamble.find(TAIL, begin)
+    while end >= 0:
+        try:
+            if isinstance(ast.literal_eval(preamble[begin:end]), bytes):
+                break
+        except (SyntaxError, ValueError):
+            pass  # the TAIL text inside the literal: look further
+        end = preamble.find(TAIL, end + 1)
+    if end < 0:
+        return None
+    blob = pickle.dumps(job, protocol=4)
+    return f"{preamble[:start]}sys.path.append({HERE!r});{LOAD}{blob!r});{preamble[end + len(TAIL) :]}"
 
 
 def apply(script_class=None) -> bool:
@@ -83,13 +118,10 @@ def apply(script_class=None) -> bool:
 
     def generate_preamble(*args, **kwargs):
         preamble = generate(*args, **kwargs)
-        start = preamble.find(LOAD)
-        end = preamble.find(TAIL, start)
-        if start < 0 or end < 0:
-            return preamble
         bound = signature.bind(*args, **kwargs).arguments
-        blob = pickle.dumps(plain_job(**{name: bound[name] for name in _NEEDED}), protocol=4)
-        return f"{preamble[:start]}sys.path.append({HERE!r});{LOAD}{blob!r});{preamble[end + len(TAIL) :]}"
+        job = plain_job(**{name: bound[name] for name in _NEEDED})
+        spliced = None if job is None else splice(preamble, job)
+        return preamble if spliced is None else spliced
 
     setattr(generate_preamble, PATCHED, True)
     script_class.generate_preamble = staticmethod(generate_preamble)

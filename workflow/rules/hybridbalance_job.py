@@ -5,7 +5,8 @@ A script job finds its files and values in a global ``snakemake``. Snakemake's o
 holds the same values in plain Python: :class:`Names` for the named lists (``input``, ``output``,
 ``log``, ``params``, ``wildcards``, ``resources``), with Snakemake's access rules (by position, by
 name as attribute or key, a name given a list as a list), and the scalars as they are. It imports
-nothing, so a job pays only for its own imports.
+nothing, so a job pays only for its own imports. (The module's name is long so that no script's
+own module shadows it on the job's path.)
 """
 
 from __future__ import annotations
@@ -18,21 +19,21 @@ class Names(list):
 
     ``names`` maps a name to ``(index, end)``: ``end`` None names the item at ``index`` (its
     attribute is that item), otherwise the slice ``[index:end]`` (its attribute is a
-    :class:`Names` of that slice, even of one item).
+    :class:`Names` of that slice, even of one item). As in ``Namedlist``, each name is an instance
+    attribute, set once: a name ``index`` or ``sort`` (the two Snakemake lets through) is the item,
+    not the list method, and a list attribute is the same object on every access.
     """
 
     def __init__(self, items=(), names=()):
         super().__init__(items)
         self._names: dict[str, tuple[int, int | None]] = dict(names)
+        for name, (index, end) in self._names.items():
+            setattr(self, name, self[index] if end is None else Names(self[index:end]))
 
     def __getattr__(self, name):
-        # only called for names that are not attributes; _names is looked up in __dict__ so that
-        # unpickling (which asks for __setstate__ before _names is set) does not recurse
-        names = self.__dict__.get("_names", {})
-        if name.startswith("__") or name not in names:
-            raise AttributeError(f"no item named {name!r} in this job's list; its names: {sorted(names)}")
-        index, end = names[name]
-        return self[index] if end is None else Names(self[index:end])
+        # only called for names that are not attributes: never a name of this list
+        names = self.__dict__.get("_names", {})  # not self._names: unpickling asks before it is set
+        raise AttributeError(f"no item named {name!r} in this job's list; its names: {sorted(names)}")
 
     def __getitem__(self, key):
         if isinstance(key, str):
