@@ -248,8 +248,9 @@ def _records_dir(work: Path) -> Path:
 
 def import_records(work: Path) -> list[dict]:
     """What each script job of the shared cold run in ``work`` imported: dicts with ``rule``,
-    ``wildcards``, ``code`` (its declared code inputs) and ``imported`` (source files of the
-    ``hybridbalance`` modules loaded at its exit), paths relative to ``work``."""
+    ``wildcards``, ``code`` (its declared code inputs), ``imported`` (source files of the
+    ``hybridbalance`` modules loaded at its exit), paths relative to ``work``, and
+    ``snakemake_modules`` (the Snakemake modules loaded at its exit)."""
     return [json.loads(p.read_text()) for p in sorted(_records_dir(work).glob("*.json"))]
 
 

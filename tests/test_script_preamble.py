@@ -11,6 +11,7 @@ import sys
 import types
 
 import numpy as np
+import pandas as pd
 import pytest
 from pipeline_helpers import REPO
 from snakemake.io import IOFile
@@ -42,6 +43,7 @@ print(json.dumps({
     "lists": {k: named(getattr(s, k)) for k in ("input", "output", "log", "params", "wildcards", "resources")},
     "scalars": [repr(s.threads), repr(s.config), repr(s.rule), repr(s.bench_iteration), repr(s.scriptdir)],
     "file": __file__,
+    "search_path": sys.path,
     "imports_snakemake": any(m == "snakemake" or m.startswith("snakemake.") for m in sys.modules),
 }))
 """
@@ -55,6 +57,7 @@ def _job_arguments(tmp_path, config=None):
     input_._set_name("one_of_list", 3, end=4)  # a list of one item stays a list
     input_._set_name("solver", 4)
     input_._set_name("no_solver", 5, end=5)  # an empty list (an LQR job's solver input)
+    input_._set_name("nothing_first", 0, end=0)
     input_._set_name("index", 0)  # the two names Snakemake lets shadow list methods
     input_._set_name("sort", 1)
     output = OutputFiles([IOFile("out/t.csv", rule=None), IOFile("out/t.json", rule=None)])
@@ -136,7 +139,7 @@ def test_plain_job_reads_as_snakemakes_and_imports_no_snakemake(tmp_path):
     assert "snakemake.iocontainers" not in cls.generate_preamble(**args)
     assert ours["file"] == "/the/script.py"  # Snakemake's __file__ override is kept
     inputs = ours["lists"]["input"]["attributes"]
-    assert inputs["one_of_list"] == "['in/d.json']" and inputs["no_solver"] == "[]"
+    assert inputs["one_of_list"] == "['in/d.json']" and inputs["no_solver"] == inputs["nothing_first"] == "[]"
     assert inputs["index"] == "'in/a.csv'" and inputs["sort"] == "'in/b.csv'"
     assert ours["lists"]["input"]["same_object"]
 
@@ -152,13 +155,49 @@ def test_the_tail_of_the_preamble_inside_the_config_is_data(tmp_path):
     assert script_preamble.TAIL in ours["scalars"][1]
 
 
-def test_a_param_snakemake_converts_keeps_snakemakes_preamble(tmp_path):
+class _Frame(pd.DataFrame):
+    """A DataFrame subclass: Snakemake converts it as a DataFrame."""
+
+
+@pytest.mark.parametrize(
+    "value",
+    [np.arange(3.0), pd.DataFrame({"a": [1.0]}), pd.Series([1.0]), _Frame({"a": [1.0]}), lambda: 0],
+    ids=["ndarray", "DataFrame", "Series", "DataFrame subclass", "unpicklable"],
+)
+def test_a_param_snakemake_converts_or_cannot_pickle_keeps_snakemakes_preamble(tmp_path, value):
     args = _job_arguments(tmp_path)
-    args["params"] = Params([np.arange(3.0)])
-    args["params"]._set_name("array", 0)
+    args["params"] = Params([value, 1.0])
+    args["params"]._set_name("value", 0)
     cls = _copy_of_script_class()
     script_preamble.apply(cls)
+    if callable(value):  # Snakemake's own preamble cannot pickle it either: the same error
+        with pytest.raises(Exception) as theirs:
+            PythonScript.generate_preamble(**args)
+        with pytest.raises(type(theirs.value)):
+            cls.generate_preamble(**args)
+        return
     assert cls.generate_preamble(**args) == PythonScript.generate_preamble(**args)
+
+
+def test_numpy_scalars_are_params_snakemake_keeps(tmp_path):
+    """Snakemake converts arrays, not NumPy scalars: those stay the patch's (and compare equal)."""
+    args = _job_arguments(tmp_path)
+    args["params"] = Params([np.float64(0.5), np.int64(3)])
+    args["params"]._set_name("x", 0)
+    ours = _compare(args, tmp_path)
+    assert ours["lists"]["params"]["attributes"]["x"] == repr(np.float64(0.5))
+
+
+def test_a_search_path_with_the_load_text_is_not_taken_for_it(tmp_path):
+    path = tmp_path / f"odd{script_preamble.LOAD}dir"
+    path.mkdir()  # Snakemake's search path: the directories of sys.path
+    path = str(path)
+    sys.path.append(path)
+    try:
+        ours = _compare(_job_arguments(tmp_path), tmp_path)
+    finally:
+        sys.path.remove(path)
+    assert not ours["imports_snakemake"] and path in ours["search_path"]
 
 
 def test_snakemakes_script_class_routes_through_the_patch(tmp_path, monkeypatch):
@@ -167,8 +206,9 @@ def test_snakemakes_script_class_routes_through_the_patch(tmp_path, monkeypatch)
     monkeypatch.setattr(PythonScript, "generate_preamble", PythonScript.__dict__["generate_preamble"])
     assert script_preamble.apply()
     args = _job_arguments(tmp_path)
-    names = {"input_": "input", "rulename": "rulename"}
-    job = types.SimpleNamespace(**{names.get(k, k): v for k, v in args.items() if k != "preamble_addendum"})
+    job = types.SimpleNamespace(
+        **{"input" if k == "input_" else k: v for k, v in args.items() if k != "preamble_addendum"}
+    )
     preamble = PythonScript.get_preamble(job)
     assert "hybridbalance_job" in preamble and "snakemake.iocontainers" not in preamble
     ours = _run(preamble, tmp_path, "routed")

@@ -25,7 +25,8 @@ if not scheduler_patch.apply():
     )
 
 # A script job's preamble unpickles Snakemake's job object, which imports Snakemake into every job
-# (measured 0.07-0.28 CPU-s a job, script_preamble.py); with the patch, a plain object with the same values.
+# (0.07-0.28 CPU-s a job, README "Script jobs without Snakemake"); with the patch, a plain object with
+# the same values (script_preamble.py).
 import script_preamble
 
 if not script_preamble.apply():

@@ -6,8 +6,9 @@ logger and that class. Unpickling it imports Snakemake into the job (its package
 asyncio, subprocess and its io and logging modules). Measured (2026-12-20, 2 cores, idle;
 `/usr/bin/time`, user + system): a threshold job's preamble alone 0.21-0.28 CPU-s (5 repeats)
 against 0.02 for an empty Python, and 0.05 with this patch (3 repeats); on top of a hybrid job's
-own imports 0.53-0.58 against 0.42-0.47 CPU-s (6 alternating pairs). Every one of the default
-target's 162 jobs paid it.
+own imports 0.53-0.58 against 0.42-0.47 CPU-s (6 alternating pairs; the README's 0.51 against
+0.41 are the medians of an earlier set of 6 pairs). Every one of the default target's 162 jobs
+paid it.
 
 :func:`apply` wraps ``PythonScript.generate_preamble``: Snakemake writes its preamble as before, and
 the wrapper replaces the pickled ``Snakemake`` object and the two imports after it by a pickled
@@ -19,12 +20,14 @@ the ``__file__`` override) stays Snakemake's. What a script reads from ``snakema
 (``tests/test_script_preamble.py`` compares every name and position with Snakemake's object).
 
 Snakemake's own preamble is kept, unchanged, for a job with a param that Snakemake converts before
-pickling (a pandas, NumPy or polars object: it passes their contents and rebuilds them in the job),
-and for a preamble of another form (another Snakemake). What a script can no longer use: the
-preamble's globals ``logger`` and ``Snakemake``, the object's methods (``log_fmt_shell``,
-``report_href``), hashing a list (``hash(snakemake.input)``), and the guards that make an unnamed
-``.index``/``.sort`` raise; no script here uses any of them. A job with a ``shell_exec`` resource
-still imports Snakemake (that line of the preamble needs it).
+pickling (a pandas DataFrame or Series, a NumPy array, a polars frame or series, subclasses
+included: it passes their contents and rebuilds them in the job), and for a preamble of another
+form (another Snakemake). What a script can no longer use: the preamble's globals ``logger`` and
+``Snakemake``, the object's methods (``log_fmt_shell``, ``report_href``), the lists' helpers beyond
+names, keys, items and get (``update``, InputFiles' ``size`` properties), hashing a list
+(``hash(snakemake.input)``), and the guards that make an unnamed ``.index``/``.sort`` raise; no
+script here uses any of them. A job with a ``shell_exec`` resource still imports Snakemake (that
+line of the preamble needs it).
 
 Neither file is a code input of the rules (common.smk: ``code``): like Snakemake's own preamble,
 they pass the job its values and do not compute with them.
@@ -36,19 +39,27 @@ import ast
 import inspect
 import os
 import pickle
+import sys
 
 from hybridbalance_job import Job, Names
 
-__all__ = ["apply", "plain_job", "splice", "PATCHED", "LOAD", "TAIL"]
+__all__ = ["apply", "plain_job", "splice", "PATCHED", "LOAD", "ANCHOR", "TAIL", "CONVERTED_PARAMS"]
 
 PATCHED = "_hybridbalance_plain_job"
 LOAD = "snakemake = pickle.loads("
-"""Where Snakemake's preamble unpickles the job's object..."""
+"""Where Snakemake's preamble unpickles the job's object (found as ``ANCHOR``, after the import
+it follows, so that a search path containing this text is not taken for it)..."""
+ANCHOR = "import pickle;" + LOAD
 TAIL = ");from snakemake.logging import logger;from snakemake.iocontainers import Snakemake;"
 """...and what follows the pickle in it. The pickle's bytes may contain this text too (a string
 in the config), so :func:`splice` takes the first occurrence that closes a whole bytes literal."""
-CONVERTED_PARAMS = ("pandas", "numpy", "polars")
-"""Top-level packages of the params Snakemake converts before pickling (``_safely_store_params``)."""
+CONVERTED_PARAMS = {
+    "pandas": ("DataFrame", "Series"),
+    "numpy": ("ndarray",),
+    "polars": ("LazyFrame", "DataFrame", "Series"),
+}
+"""The classes whose instances (subclasses included) Snakemake converts before pickling a param
+(``Snakemake._safely_store_params``): a job with one keeps Snakemake's preamble."""
 _NEEDED = ("path", "input_", "output", "params", "wildcards", "threads", "resources", "log", "config")
 _NEEDED += ("rulename", "bench_iteration")
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -58,12 +69,22 @@ def _names(named_list, items=None) -> Names:
     return Names(list(named_list) if items is None else items, dict(named_list._get_names()))
 
 
+def _converted(value) -> bool:
+    """Whether Snakemake converts ``value`` as a param: Snakemake's ``isinstance`` tests, against
+    the packages already loaded (a value cannot be an instance of a package that is not)."""
+    for package, names in CONVERTED_PARAMS.items():
+        module = sys.modules.get(package)
+        if module is not None and isinstance(value, tuple(getattr(module, n) for n in names if hasattr(module, n))):
+            return True
+    return False
+
+
 def plain_job(
     path, input_, output, params, wildcards, threads, resources, log, config, rulename, bench_iteration
 ) -> Job | None:
     """The values Snakemake's ``Snakemake`` object would hold for this job, as a :class:`Job`;
     None for a job with a param Snakemake converts (:data:`CONVERTED_PARAMS`)."""
-    if any(type(v).__module__.partition(".")[0] in CONVERTED_PARAMS for v in params):
+    if any(_converted(v) for v in params):
         return None
     return Job(
         input=_names(input_, list(input_._plainstrings())),
@@ -82,10 +103,11 @@ def plain_job(
 
 def splice(preamble: str, job: Job) -> str | None:
     """``preamble`` with ``job`` unpickled in place of Snakemake's object and imports; None when
-    it has no ``LOAD <bytes literal> TAIL``."""
-    start = preamble.find(LOAD)
+    it has no ``ANCHOR <bytes literal> TAIL``."""
+    start = preamble.find(ANCHOR)
     if start < 0:
         return None
+    start += len(ANCHOR) - len(LOAD)
     begin = start + len(LOAD)
     end = preamble.find(TAIL, begin)
     while end >= 0:
@@ -97,7 +119,7 @@ def splice(preamble: str, job: Job) -> str | None:
         end = preamble.find(TAIL, end + 1)
     if end < 0:
         return None
-    blob = pickle.dumps(job, protocol=4)
+    blob = pickle.dumps(job, protocol=4)  # Snakemake pickled the same values before this
     return f"{preamble[:start]}sys.path.append({HERE!r});{LOAD}{blob!r});{preamble[end + len(TAIL) :]}"
 
 
