@@ -205,3 +205,30 @@ def test_the_structure_table_renders_fatrops_own_timers(tmp_path):
         "2.00 / 2.00 its linear algebra (`compute_sd_time`) and 1.94 / 1.94 evaluating the NLP's "
         "functions; solver built in 29.8 / 21.8 s."
     ]
+
+
+def test_job_imports_parses_importtime_and_counts_each_module_once():
+    """benchmarks/job_imports.py: the total is the sum of the modules' own times (a cumulative
+    column would count a parent's children twice), per top-level package too; other lines of the
+    job's stderr are ignored."""
+    jobs = load_file("benchmarks/job_imports.py")
+    stderr = "\n".join(
+        [
+            "import time: self [us] | cumulative | imported package",
+            "import time:       100 |        100 |     numpy._core",
+            "import time:        50 |        150 |   numpy",
+            "import time:         7 |          7 | yaml",
+            "a warning the job printed",
+            "import time:        20 |         20 |       hybridbalance.model",
+            "import time:         3 |         23 |     hybridbalance",
+        ]
+    )
+    parsed = jobs.parse_importtime(stderr)
+    assert parsed == {"modules": 5, "total_us": 180, "packages": {"numpy": 150, "yaml": 7, "hybridbalance": 23}}
+    runs = [
+        {"modules": 5, "total_us": 1800, "packages": {"numpy": 1500, "yaml": 70, "hybridbalance": 230}},
+        {"modules": 5, "total_us": 3800, "packages": {"numpy": 3500, "hybridbalance": 230}},  # no yaml: 0
+    ]
+    s = jobs.summary("abc", runs, top=2)
+    assert s["modules"] == [5] and s["import_ms_median"] == 2.8 and s["import_ms_range"] == [1.8, 3.8]
+    assert s["largest_packages_ms"] == {"numpy": 2.5, "hybridbalance": 0.2}

@@ -1,0 +1,111 @@
+"""A pipeline job's imports, ``python -X importtime``, for commits of this repository side by side.
+
+    python benchmarks/job_imports.py [--repeats N] [COMMIT ...]   (default: e922e61 c1eeab4 HEAD)
+
+For each commit: a clone in a temporary directory, in which Snakemake builds one threshold job
+(``results/runs/threshold/m0.80_L1.00_sw0.080.csv``, one hybrid run, and what it needs)
+keeping the job's script as Snakemake wrote it (``--skip-script-cleanup``: the preamble included,
+so the job imports what it imports in the pipeline). Then that script runs under ``python -X
+importtime`` N times per commit, the commits in alternating order, each in a fresh interpreter of
+this venv with the commit's ``src`` on ``PYTHONPATH``. Prints one JSON line per commit: the number
+of modules imported, the median and range of the summed import time (ms; the sum of every module's
+own time, so nothing is counted twice) and the median per top-level package. The three default
+commits: before the start-up work of the speed issue, before the script preamble patch, and now.
+"""
+
+from __future__ import annotations
+
+import argparse
+import glob
+import json
+import os
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+TARGET = "results/runs/threshold/m0.80_L1.00_sw0.080.csv"
+DEFAULT_COMMITS = ("e922e61", "c1eeab4", "HEAD")
+_LINE = re.compile(r"import time:\s+(\d+) \|\s+(\d+) \|\s*(\S+)\s*$")
+
+
+def parse_importtime(stderr: str) -> dict:
+    """``-X importtime`` output -> ``{"modules": n, "total_us": sum of self times, "packages":
+    {top-level package: sum of its modules' self times (us)}}``; other lines are ignored."""
+    modules, total, packages = 0, 0, {}
+    for line in stderr.splitlines():
+        m = _LINE.match(line)
+        if m is None:
+            continue
+        own, name = int(m.group(1)), m.group(3)
+        modules += 1
+        total += own
+        top = name.split(".")[0]
+        packages[top] = packages.get(top, 0) + own
+    return {"modules": modules, "total_us": total, "packages": packages}
+
+
+def job_script(commit: str, workdir: Path) -> tuple[Path, Path]:
+    """Clone ``commit`` into ``workdir``, build the threshold job there, return (tree, its script)."""
+    tree = workdir / commit.replace("/", "_")
+    subprocess.run(["git", "clone", "-q", str(REPO), str(tree)], check=True)
+    subprocess.run(["git", "-C", str(tree), "checkout", "-q", commit], check=True)
+    env = dict(os.environ, PYTHONPATH=str(tree / "src"))
+    snakemake = str(Path(sys.executable).with_name("snakemake"))
+    subprocess.run(
+        [snakemake, "-c1", "-q", "--skip-script-cleanup", TARGET],
+        cwd=tree,
+        env=env,
+        check=True,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    (script,) = glob.glob(str(tree / ".snakemake" / "scripts" / "*.threshold_run.py"))
+    return tree, Path(script)
+
+
+def measure(tree: Path, script: Path) -> dict:
+    env = dict(os.environ, PYTHONPATH=str(tree / "src"))
+    run = subprocess.run(
+        [sys.executable, "-X", "importtime", str(script)], cwd=tree, env=env, capture_output=True, text=True
+    )
+    if run.returncode != 0:
+        raise RuntimeError(f"{script}: the job failed:\n{run.stderr[-2000:]}")
+    return parse_importtime(run.stderr)
+
+
+def summary(commit: str, runs: list[dict], top: int = 8) -> dict:
+    totals = [r["total_us"] / 1e3 for r in runs]
+    names = {k for r in runs for k in r["packages"]}
+    packages = {k: statistics.median(r["packages"].get(k, 0) / 1e3 for r in runs) for k in names}
+    largest = sorted(packages.items(), key=lambda kv: -kv[1])[:top]
+    return {
+        "commit": commit,
+        "modules": sorted({r["modules"] for r in runs}),
+        "import_ms_median": round(statistics.median(totals), 1),
+        "import_ms_range": [round(min(totals), 1), round(max(totals), 1)],
+        "largest_packages_ms": {k: round(v, 1) for k, v in largest},
+    }
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("commits", nargs="*", default=list(DEFAULT_COMMITS))
+    ap.add_argument("--repeats", type=int, default=7)
+    a = ap.parse_args(argv)
+    with tempfile.TemporaryDirectory() as tmp:
+        jobs = {c: job_script(c, Path(tmp)) for c in a.commits}
+        runs: dict[str, list[dict]] = {c: [] for c in a.commits}
+        for r in range(a.repeats):
+            for c in a.commits if r % 2 == 0 else a.commits[::-1]:
+                runs[c].append(measure(*jobs[c]))
+    for c in a.commits:
+        print(json.dumps(summary(c, runs[c])))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
