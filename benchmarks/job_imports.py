@@ -1,16 +1,19 @@
 """A pipeline job's imports, ``python -X importtime``, for commits of this repository side by side.
 
-    python benchmarks/job_imports.py [--repeats N] [COMMIT ...]   (default: e922e61 c1eeab4 HEAD)
+    python benchmarks/job_imports.py [--repeats N] [--output FILE] [COMMIT ...]
+                                                     (default: e922e61 c1eeab4 HEAD)
 
 For each commit: a clone in a temporary directory, in which Snakemake builds one threshold job
 (``results/runs/threshold/m0.80_L1.00_sw0.080.csv``, one hybrid run, and what it needs)
 keeping the job's script as Snakemake wrote it (``--skip-script-cleanup``: the preamble included,
 so the job imports what it imports in the pipeline). Then that script runs under ``python -X
 importtime`` N times per commit, the commits in alternating order, each in a fresh interpreter of
-this venv with the commit's ``src`` on ``PYTHONPATH``. Prints one JSON line per commit: the number
-of modules imported, the median and range of the summed import time (ms; the sum of every module's
-own time, so nothing is counted twice) and the median per top-level package. The three default
-commits: before the start-up work of the speed issue, before the script preamble patch, and now.
+this venv with the commit's ``src`` on ``PYTHONPATH``. Prints (and with ``--output`` writes) a line
+saying when and where it ran, then one JSON line per commit: its abbreviated hash, the number of
+modules imported, the median and range of the summed import time (ms; the sum of every module's own
+time, so nothing is counted twice) and the median per top-level package. The three default commits:
+before the start-up work of the speed issue, before the script preamble patch, and now. The README's
+table is ``benchmarks/readme_performance.py``'s rendering of ``benchmarks/results/job_imports.jsonl``.
 """
 
 from __future__ import annotations
@@ -77,13 +80,14 @@ def measure(tree: Path, script: Path) -> dict:
     return parse_importtime(run.stderr)
 
 
-def summary(commit: str, runs: list[dict], top: int = 8) -> dict:
+def summary(commit: str, runs: list[dict], top: int = 8, sha: str | None = None) -> dict:
     totals = [r["total_us"] / 1e3 for r in runs]
     names = {k for r in runs for k in r["packages"]}
     packages = {k: statistics.median(r["packages"].get(k, 0) / 1e3 for r in runs) for k in names}
     largest = sorted(packages.items(), key=lambda kv: -kv[1])[:top]
     return {
         "commit": commit,
+        "sha": sha or commit,
         "modules": sorted({r["modules"] for r in runs}),
         "import_ms_median": round(statistics.median(totals), 1),
         "import_ms_range": [round(min(totals), 1), round(max(totals), 1)],
@@ -95,16 +99,30 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("commits", nargs="*", default=list(DEFAULT_COMMITS))
     ap.add_argument("--repeats", type=int, default=7)
+    ap.add_argument("--output", type=Path, help="also write the JSON lines to this file")
     a = ap.parse_args(argv)
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from nmpc_speed import _run_info  # the same run line as the NMPC benchmarks
+
+    lines = [_run_info(argv if argv is not None else sys.argv[1:], "job_imports.py")]
+    shas = {c: _short(c) for c in a.commits}
     with tempfile.TemporaryDirectory() as tmp:
         jobs = {c: job_script(c, Path(tmp)) for c in a.commits}
         runs: dict[str, list[dict]] = {c: [] for c in a.commits}
         for r in range(a.repeats):
             for c in a.commits if r % 2 == 0 else a.commits[::-1]:
                 runs[c].append(measure(*jobs[c]))
-    for c in a.commits:
-        print(json.dumps(summary(c, runs[c])))
+    lines += [summary(c, runs[c], sha=shas[c]) for c in a.commits]
+    text = "".join(json.dumps(line) + "\n" for line in lines)
+    print(text, end="")
+    if a.output:
+        a.output.write_text(text)
     return 0
+
+
+def _short(commit: str) -> str:
+    run = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", commit], capture_output=True, text=True)
+    return run.stdout.strip() if run.returncode == 0 else commit
 
 
 if __name__ == "__main__":

@@ -1,5 +1,5 @@
-"""Regenerate the README's NMPC solve-time tables from runs of ``benchmarks/nmpc_speed.py`` and
-``benchmarks/nmpc_structure.py``.
+"""Regenerate the README's benchmark tables from runs of ``benchmarks/nmpc_speed.py``,
+``benchmarks/nmpc_structure.py`` and ``benchmarks/job_imports.py``.
 
 The tables are not typed: each is this script's rendering of a run's JSON lines, kept in
 ``benchmarks/results/<benchmark>.jsonl`` and written between the README's markers
@@ -10,6 +10,7 @@ Usage::
 
     python benchmarks/nmpc_speed.py > benchmarks/results/nmpc_speed.jsonl
     python benchmarks/nmpc_structure.py --output benchmarks/results/nmpc_structure.jsonl
+    python benchmarks/job_imports.py --output benchmarks/results/job_imports.jsonl
     python benchmarks/readme_performance.py            # rewrite the README's blocks
     python benchmarks/readme_performance.py --check    # exit 1 if the README differs
 """
@@ -24,6 +25,7 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 RESULTS = REPO / "benchmarks" / "results" / "nmpc_speed.jsonl"
 STRUCTURE_RESULTS = REPO / "benchmarks" / "results" / "nmpc_structure.jsonl"
+IMPORTS_RESULTS = REPO / "benchmarks" / "results" / "job_imports.jsonl"
 
 
 def markers(name: str) -> tuple[str, str]:
@@ -190,7 +192,42 @@ def render_structure(path: Path = STRUCTURE_RESULTS) -> str:
     return "\n".join(out) + "\n"
 
 
-BLOCKS = {"nmpc_speed": (RESULTS, render), "nmpc_structure": (STRUCTURE_RESULTS, render_structure)}
+def render_imports(path: Path = IMPORTS_RESULTS) -> str:
+    """The table of ``benchmarks/job_imports.py``'s run: per commit the modules a threshold job
+    imported, the median and range of its summed import time and its largest packages."""
+    info, rows = None, []
+    for n, line in enumerate(path.read_text().splitlines(), 1):
+        try:
+            obj = json.loads(line)
+        except ValueError as exc:
+            raise SystemExit(f"{path}:{n}: not JSON ({exc})") from exc
+        if isinstance(obj, dict) and obj.get("run"):
+            info = obj
+        elif isinstance(obj, dict) and {"sha", "modules", "import_ms_median"} <= set(obj):
+            rows.append(obj)
+        else:
+            raise SystemExit(f"{path}:{n}: not a line of job_imports.py")
+    if info is None or not rows:
+        raise SystemExit(f"{path}: no run information or no commit rows")
+    out = [
+        _run_line(info, path),
+        "",
+        "| commit | modules | import ms, median (range) | largest packages, ms (median) |",
+        "| --- | --- | --- | --- |",
+    ]
+    for r in rows:
+        modules = " / ".join(str(m) for m in r["modules"])
+        low, high = r["import_ms_range"]
+        packages = ", ".join(f"{k} {v:.0f}" for k, v in r["largest_packages_ms"].items() if v >= 5)
+        out.append(f"| {r['sha']} | {modules} | {r['import_ms_median']:.0f} ({low:.0f}-{high:.0f}) | {packages} |")
+    return "\n".join(out) + "\n"
+
+
+BLOCKS = {
+    "nmpc_speed": (RESULTS, render),
+    "nmpc_structure": (STRUCTURE_RESULTS, render_structure),
+    "job_imports": (IMPORTS_RESULTS, render_imports),
+}
 """Benchmark name -> (its committed run, its rendering): one README block each."""
 
 

@@ -232,3 +232,18 @@ def test_job_imports_parses_importtime_and_counts_each_module_once():
     s = jobs.summary("abc", runs, top=2)
     assert s["modules"] == [5] and s["import_ms_median"] == 2.8 and s["import_ms_range"] == [1.8, 3.8]
     assert s["largest_packages_ms"] == {"numpy": 2.5, "hybridbalance": 0.2}
+
+
+def test_the_imports_table_is_a_run_of_the_default_commits():
+    """benchmarks/results/job_imports.jsonl is a run of job_imports.py with its default commits
+    (the README's block is its rendering: the test above), each row with one module count."""
+    import json
+
+    rp = load_file("benchmarks/readme_performance.py")
+    jobs = load_file("benchmarks/job_imports.py")
+    lines = [json.loads(line) for line in rp.IMPORTS_RESULTS.read_text().splitlines()]
+    assert lines[0]["run"] and lines[0]["command"].startswith("python benchmarks/job_imports.py")
+    assert [r["commit"] for r in lines[1:]] == list(jobs.DEFAULT_COMMITS)
+    assert all(len(r["modules"]) == 1 and r["import_ms_range"][0] <= r["import_ms_median"] for r in lines[1:])
+    table = rp.render_imports()
+    assert "job_imports.jsonl" in table and table.count("\n| ") == 2 + len(lines[1:])  # header, rule, rows
