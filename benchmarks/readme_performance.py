@@ -33,10 +33,9 @@ def markers(name: str) -> tuple[str, str]:
     return f"<!-- {name}: begin -->", f"<!-- {name}: end -->"
 
 
-def read(path: Path) -> tuple[dict, list[dict], list[dict], list[dict]]:
-    """(run info, configuration rows, summaries, errors) of a benchmark's JSON-lines file, naming
-    the file and line of anything that is not one of the benchmark's objects."""
-    info, rows, summaries, errors = None, [], [], []
+def _objects(path: Path):
+    """``(line number, object)`` of each non-blank line of a benchmark's JSON-lines file, naming the
+    file and line of one that is not a JSON object."""
     for n, line in enumerate(path.read_text().splitlines(), 1):
         if not line.strip():
             continue
@@ -46,6 +45,14 @@ def read(path: Path) -> tuple[dict, list[dict], list[dict], list[dict]]:
             raise SystemExit(f"{path}:{n}: not JSON ({exc})") from exc
         if not isinstance(obj, dict):
             raise SystemExit(f"{path}:{n}: not a line of a benchmark (not an object)")
+        yield n, obj
+
+
+def read(path: Path) -> tuple[dict, list[dict], list[dict], list[dict]]:
+    """(run info, configuration rows, summaries, errors) of a benchmark's JSON-lines file, naming
+    the file and line of anything that is not one of the benchmark's objects."""
+    info, rows, summaries, errors = None, [], [], []
+    for n, obj in _objects(path):
         if obj.get("run"):
             info = obj
         elif obj.get("summary"):
@@ -196,14 +203,10 @@ def render_imports(path: Path = IMPORTS_RESULTS) -> str:
     """The table of ``benchmarks/job_imports.py``'s run: per commit the modules a threshold job
     imported, the median and range of its summed import time and its largest packages."""
     info, rows = None, []
-    for n, line in enumerate(path.read_text().splitlines(), 1):
-        try:
-            obj = json.loads(line)
-        except ValueError as exc:
-            raise SystemExit(f"{path}:{n}: not JSON ({exc})") from exc
-        if isinstance(obj, dict) and obj.get("run"):
+    for n, obj in _objects(path):
+        if obj.get("run"):
             info = obj
-        elif isinstance(obj, dict) and {"sha", "modules", "import_ms_median"} <= set(obj):
+        elif {"sha", "modules", "import_ms_median"} <= set(obj):
             rows.append(obj)
         else:
             raise SystemExit(f"{path}:{n}: not a line of job_imports.py")

@@ -110,6 +110,13 @@ def _copy_of_script_class():
     return type("Script", (), {"generate_preamble": PythonScript.__dict__["generate_preamble"]})
 
 
+def _patched_class():
+    """A copy of the script class (:func:`_copy_of_script_class`) with the patch applied."""
+    cls = _copy_of_script_class()
+    assert script_preamble.apply(cls)
+    return cls
+
+
 def _run(preamble, tmp_path, name):
     script = tmp_path / f"{name}.py"
     script.write_text(preamble + DUMP)
@@ -120,23 +127,19 @@ def _run(preamble, tmp_path, name):
 
 def _compare(args, tmp_path):
     theirs = _run(PythonScript.generate_preamble(**args), tmp_path, "theirs")
-    cls = _copy_of_script_class()
-    assert script_preamble.apply(cls)
-    preamble = cls.generate_preamble(**args)
+    preamble = _patched_class().generate_preamble(**args)
     assert "hybridbalance_job" in preamble
     ours = _run(preamble, tmp_path, "ours")
     assert theirs["imports_snakemake"] and not ours["imports_snakemake"]
     for key in ("lists", "scalars", "file"):
         assert ours[key] == theirs[key], key
-    return ours
+    return ours, preamble
 
 
 def test_plain_job_reads_as_snakemakes_and_imports_no_snakemake(tmp_path):
     args = _job_arguments(tmp_path)
-    ours = _compare(args, tmp_path)
-    cls = _copy_of_script_class()
-    script_preamble.apply(cls)
-    assert "snakemake.iocontainers" not in cls.generate_preamble(**args)
+    ours, preamble = _compare(args, tmp_path)
+    assert "snakemake.iocontainers" not in preamble
     assert ours["file"] == "/the/script.py"  # Snakemake's __file__ override is kept
     inputs = ours["lists"]["input"]["attributes"]
     assert inputs["one_of_list"] == "['in/d.json']" and inputs["no_solver"] == inputs["nothing_first"] == "[]"
@@ -151,7 +154,7 @@ def test_the_tail_of_the_preamble_inside_the_config_is_data(tmp_path):
     assert (
         PythonScript.generate_preamble(**_job_arguments(tmp_path, config)).count(script_preamble.TAIL) == 3
     )  # twice in the pickle
-    ours = _compare(_job_arguments(tmp_path, config), tmp_path)
+    ours, _ = _compare(_job_arguments(tmp_path, config), tmp_path)
     assert script_preamble.TAIL in ours["scalars"][1]
 
 
@@ -168,8 +171,7 @@ def test_a_param_snakemake_converts_or_cannot_pickle_keeps_snakemakes_preamble(t
     args = _job_arguments(tmp_path)
     args["params"] = Params([value, 1.0])
     args["params"]._set_name("value", 0)
-    cls = _copy_of_script_class()
-    script_preamble.apply(cls)
+    cls = _patched_class()
     if callable(value):  # Snakemake's own preamble cannot pickle it either: the same error
         with pytest.raises(Exception) as theirs:
             PythonScript.generate_preamble(**args)
@@ -184,7 +186,7 @@ def test_numpy_scalars_are_params_snakemake_keeps(tmp_path):
     args = _job_arguments(tmp_path)
     args["params"] = Params([np.float64(0.5), np.int64(3)])
     args["params"]._set_name("x", 0)
-    ours = _compare(args, tmp_path)
+    ours, _ = _compare(args, tmp_path)
     assert ours["lists"]["params"]["attributes"]["x"] == repr(np.float64(0.5))
 
 
@@ -194,7 +196,7 @@ def test_a_search_path_with_the_load_text_is_not_taken_for_it(tmp_path):
     path = str(path)
     sys.path.append(path)
     try:
-        ours = _compare(_job_arguments(tmp_path), tmp_path)
+        ours, _ = _compare(_job_arguments(tmp_path), tmp_path)
     finally:
         sys.path.remove(path)
     assert not ours["imports_snakemake"] and path in ours["search_path"]
@@ -218,9 +220,7 @@ def test_snakemakes_script_class_routes_through_the_patch(tmp_path, monkeypatch)
 def test_patched_preamble_is_snakemakes_up_to_the_job(tmp_path):
     args = _job_arguments(tmp_path)
     theirs = PythonScript.generate_preamble(**args)
-    cls = _copy_of_script_class()
-    script_preamble.apply(cls)
-    ours = cls.generate_preamble(**args)
+    ours = _patched_class().generate_preamble(**args)
     start = theirs.index(script_preamble.LOAD)
     assert ours[:start] == theirs[:start]
     tail = theirs.index(script_preamble.TAIL) + len(script_preamble.TAIL)

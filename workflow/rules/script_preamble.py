@@ -65,8 +65,8 @@ _NEEDED += ("rulename", "bench_iteration")
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-def _names(named_list, items=None) -> Names:
-    return Names(list(named_list) if items is None else items, dict(named_list._get_names()))
+def _names(named_list) -> Names:
+    return Names(list(named_list), dict(named_list._get_names()))
 
 
 def _converted(value) -> bool:
@@ -87,13 +87,13 @@ def plain_job(
     if any(_converted(v) for v in params):
         return None
     return Job(
-        input=_names(input_, list(input_._plainstrings())),
-        output=_names(output, list(output._plainstrings())),
+        input=_names(input_._plainstrings()),
+        output=_names(output._plainstrings()),
         params=_names(params),
         wildcards=_names(wildcards),
         threads=threads,
         resources=_names(resources),
-        log=_names(log, list(log._plainstrings())),
+        log=_names(log._plainstrings()),
         config=config,
         rule=rulename,
         bench_iteration=bench_iteration,
@@ -104,11 +104,11 @@ def plain_job(
 def splice(preamble: str, job: Job) -> str | None:
     """``preamble`` with ``job`` unpickled in place of Snakemake's object and imports; None when
     it has no ``ANCHOR <bytes literal> TAIL``."""
-    start = preamble.find(ANCHOR)
-    if start < 0:
+    found = preamble.find(ANCHOR)
+    if found < 0:
         return None
-    start += len(ANCHOR) - len(LOAD)
-    begin = start + len(LOAD)
+    begin = found + len(ANCHOR)  # where the bytes literal starts
+    start = begin - len(LOAD)  # from here on, the job's load replaces Snakemake's
     end = preamble.find(TAIL, begin)
     while end >= 0:
         try:
