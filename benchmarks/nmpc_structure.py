@@ -18,7 +18,9 @@ solved here by fatrop (manual structure), SQP + HPIPM, and SQP + qrqp for refere
 each in a closed loop from 45 deg on the ODE plant, next to the controller's own default
 (compact NLP, SQP + qrqp). SQP runs with the exact Hessian and with the Gauss-Newton one
 (:func:`gauss_newton_hess_lag`: the cost's constant Hessian alone, positive semi-definite,
-so HPIPM gets convex QPs), the latter on the compact NLP too. Prints one JSON object per
+so HPIPM gets convex QPs), the latter on the compact NLP too. The compact NLP runs twice more
+with the exact Hessian convexified by ``sqpmethod`` (``convexify_strategy`` 'regularize' and
+'eigen-clip', :data:`CONVEXIFIED`); their lines carry the solver statuses. Prints one JSON object per
 configuration (median/max ms per solve, iterations, failures, max pitch difference to the
 controller's default; for the lifted configurations the solver's build time, ``build_s``, and for
 fatrop its own timers per solve, ``time_split_ms``). HPIPM runs once more with ``inf: 1e4`` instead of the interface's
@@ -326,7 +328,7 @@ def _emit_row(name, theta0, median_ms, max_ms, iterations, failures, rec, ref, e
     )
 
 
-def _emit_controller_row(name, theta0, ctrl, rec, ref) -> None:
+def _emit_controller_row(name, theta0, ctrl, rec, ref, extra=None) -> None:
     """:func:`_emit_row` from an ``NMPCController``'s statistics."""
     st = ctrl.statistics()
     _emit_row(
@@ -338,7 +340,31 @@ def _emit_controller_row(name, theta0, ctrl, rec, ref) -> None:
         st["failures"],
         rec,
         ref,
+        extra,
     )
+
+
+CONVEXIFIED = (
+    ("compact_sqp_qrqp_convexify_regularize", "regularize"),
+    ("compact_sqp_qrqp_convexify_eigen_clip", "eigen-clip"),
+)
+"""The controller's compact NLP with its exact Hessian convexified by ``sqpmethod`` itself
+(``convexify_strategy``, CasADi's default ``convexify_margin`` 1e-7): the positive definite
+alternative to the Gauss-Newton Hessian that the speed issue names."""
+
+
+def _convexified_row(name: str, strategy: str, theta0: float, P, u_max, dt, x0, duration, ref) -> None:
+    """One closed loop of the controller with ``convexify_strategy`` = ``strategy``. Its line adds the
+    controller's solver statuses and, when ``stats()`` of the solver raises after a solve (the
+    controller then counts the solve as failed), the error's last line as ``stats_error``."""
+    ctrl = NMPCController(P, u_max, dt, replace(NMPCSettings(), solver_options={"convexify_strategy": strategy}))
+    rec = simulate(ctrl, ODEPlant(P), x0, duration, dt)
+    extra = {"statuses": ctrl.statistics()["statuses"]}
+    try:
+        ctrl.problem.solver.stats()
+    except RuntimeError as exc:
+        extra["stats_error"] = str(exc).strip().splitlines()[-1][:200]
+    _emit_controller_row(name, theta0, ctrl, rec, ref, extra)
 
 
 _OUTPUT: list = []  # the --output file, if any
@@ -406,6 +432,8 @@ def _run_angle(theta0: float, duration: float, gn_max_iter: int) -> None:
     _emit_controller_row("compact_sqp_qrqp (controller default)", theta0, ref_ctrl, ref, ref)
     gn = compact_gauss_newton(P, u_max, dt, gn_max_iter)
     _emit_controller_row("compact_sqp_qrqp_gauss_newton", theta0, gn, simulate(gn, ODEPlant(P), x0, duration, dt), ref)
+    for name, strategy in CONVEXIFIED:
+        _convexified_row(name, strategy, theta0, P, u_max, dt, x0, duration, ref)
     for name, plugin, qpsol, hessian, qp_options, jit in CONFIGURATIONS:
         try:
             c = LiftedNMPC(

@@ -150,7 +150,7 @@ def render_structure(path: Path = STRUCTURE_RESULTS) -> str:
     and largest solve time, SQP (fatrop: interior-point) iterations and failures of the closed
     loop, and its largest pitch difference to the controller's default; below it, for each fatrop
     row, fatrop's own timers per solve (total, linear algebra, function evaluations) and the build
-    time."""
+    time, and for each row with solver statuses (the convexified Hessians) their counts."""
     info, rows, _, errors = read(path)
     angles = list(dict.fromkeys(r["theta0_deg"] for r in rows))
     by = {(r["config"], r["theta0_deg"]): r for r in rows}
@@ -194,6 +194,16 @@ def render_structure(path: Path = STRUCTURE_RESULTS) -> str:
                 f"and {' / '.join(_fmt(e) for e in evals)} evaluating the NLP's functions; solver built in "
                 f"{built} s."
             )
+    for c in configs:
+        rs = [by[(c, a)] for a in angles if (c, a) in by and "statuses" in by[(c, a)]]
+        if rs:
+            degs = " / ".join(f"{r['theta0_deg']:g}" for r in rs)
+            counts = " / ".join(", ".join(f"{k} {v}" for k, v in sorted(r["statuses"].items())) for r in rs)
+            raised = sorted({r["stats_error"] for r in rs if "stats_error" in r})
+            line = f"- {c} ({degs} deg), the controller's solve statuses: {counts}"
+            if raised:
+                line += "; the solver's `stats()` raised after the solves: " + "; ".join(f"`{m}`" for m in raised)
+            out.append(line + ".")
     for e in errors:
         out.append(f"- {e['config']} ({e['theta0_deg']:g} deg) did not build: {e['error'][:160]}")
     return "\n".join(out) + "\n"

@@ -4,6 +4,7 @@ nmpc_structure.py's Gauss-Newton Hessian."""
 from __future__ import annotations
 
 import casadi  # noqa: F401  (a required dependency: a broken install fails, never skips)
+import pytest
 from conftest import REPO, load_file
 
 bench = load_file("benchmarks/nmpc_speed.py")
@@ -128,13 +129,13 @@ def test_the_readmes_solve_time_table_is_the_rendering_of_the_committed_benchmar
 
 def test_the_structure_table_is_a_full_run_with_every_configuration_at_both_angles():
     """benchmarks/results/nmpc_structure.jsonl is a run of nmpc_structure.py (not a subset): the
-    controller's default as the reference, its Gauss-Newton variant and every lifted configuration
+    controller's default as the reference, its Gauss-Newton and convexified variants and every lifted configuration
     at 45 and 35 deg, as a row or as the error that stopped it."""
     rp = load_file("benchmarks/readme_performance.py")
     info, rows, _, errors = rp.read(rp.STRUCTURE_RESULTS)
     assert info["command"].startswith("python benchmarks/nmpc_structure.py")
     names = ["compact_sqp_qrqp (controller default)", "compact_sqp_qrqp_gauss_newton"]
-    names += [c[0] for c in structure.CONFIGURATIONS]
+    names += [c[0] for c in structure.CONVEXIFIED + structure.CONFIGURATIONS]
     for theta0 in (45.0, 35.0):
         got = [r["config"] for r in rows + errors if r["theta0_deg"] == theta0]
         assert sorted(got) == sorted(names), theta0
@@ -205,6 +206,31 @@ def test_the_structure_table_renders_fatrops_own_timers(tmp_path):
         "2.00 / 2.00 its linear algebra (`compute_sd_time`) and 1.94 / 1.94 evaluating the NLP's "
         "functions; solver built in 29.8 / 21.8 s."
     ]
+    assert not [x for x in out if "solve statuses" in x]
+
+
+def test_the_structure_table_renders_the_solve_statuses_and_the_stats_error(tmp_path):
+    """A synthetic run: a row with solver statuses (the convexified Hessians) gets a line below the
+    table with each angle's counts, sorted by status, and the distinct ``stats()`` errors once."""
+    import json
+
+    readme = load_file("benchmarks/readme_performance.py")
+    readme.REPO = tmp_path
+    info = {"run": True, "command": "python benchmarks/nmpc_structure.py", "date_utc": "2026-12-20 00:00"}
+    info |= {"cpu": "x", "cores": 2, "load_average_1min_at_start": 0.1, "casadi": "3.8.2"}
+    base = {"max_ms": 9.0, "iterations": 10, "failures": 2, "outcome": "completed", "max_theta_diff_rad": 0.3}
+    lines = [info]
+    for theta0, statuses in ((45.0, {"b_status": 1, "a_status": 2}), (35.0, {"a_status": 3})):
+        lines.append({"config": "default", "theta0_deg": theta0, "median_ms": 3.0, **base, "reference": True})
+        lines.append({"config": "cvx", "theta0_deg": theta0, "median_ms": 6.0, **base, "reference": False})
+        lines[-1] |= {"statuses": statuses, "stats_error": "null string"}
+    path = tmp_path / "run.jsonl"
+    path.write_text("".join(json.dumps(x) + "\n" for x in lines))
+    out = readme.render_structure(path).splitlines()
+    assert [x for x in out if "solve statuses" in x] == [
+        "- cvx (45 / 35 deg), the controller's solve statuses: a_status 2, b_status 1 / a_status 3; "
+        "the solver's `stats()` raised after the solves: `null string`."
+    ]
 
 
 def test_job_imports_parses_importtime_and_counts_each_module_once():
@@ -247,3 +273,52 @@ def test_the_imports_table_is_a_run_of_the_default_commits():
     assert all(len(r["modules"]) == 1 and r["import_ms_range"][0] <= r["import_ms_median"] for r in lines[1:])
     table = rp.render_imports()
     assert "job_imports.jsonl" in table and table.count("\n| ") == 2 + len(lines[1:])  # header, rule, rows
+
+
+def test_cold_run_summary_of_synthetic_records():
+    """benchmarks/cold_run.py on hand-made hook records whose answers are known: two worker threads,
+    three jobs of two scripts (one with a shell command that is not a job), the Snakemake process
+    itself, and its resource usage line."""
+    cold = load_file("benchmarks/cold_run.py")
+    d = ".snakemake/scripts"
+    processes = [
+        {"pid": 1, "cpu_s": 9.0, "start": 100.0, "end": 120.0, "argv": "cold_run.py --wrap ev -c2"},
+        {"pid": 2, "cpu_s": 1.5, "start": 101.0, "end": 103.0, "argv": f"/t/{d}/tmpa1.threshold_run.py"},
+        {"pid": 3, "cpu_s": 2.5, "start": 101.5, "end": 105.0, "argv": f"/t/{d}/tmpb2.fig1_model.py"},
+        {"pid": 4, "cpu_s": 0.5, "start": 103.3, "end": 104.0, "argv": f"/t/{d}/tmpc3.threshold_run.py"},
+    ]
+    events = [
+        (100.98, "A", "job>", ""),
+        (100.99, "A", "popen", f"set -euo pipefail;  python /t/{d}/tmpa1.threshold_run.py"),
+        (101.45, "B", "job>", ""),
+        (101.47, "B", "popen", f"python /t/{d}/tmpb2.fig1_model.py"),
+        (103.1, "A", "job<", ""),
+        (103.2, "A", "popen", "uname -p"),
+        (103.25, "A", "job>", ""),
+        (103.27, "A", "popen", f"python /t/{d}/tmpc3.threshold_run.py"),
+        (104.05, "A", "job<", ""),
+        (105.3, "B", "job<", ""),
+        (120.0, "M", "rusage", "[9.0, 4.75]"),
+    ]
+    s = cold.summarise(processes, events)
+    assert s["wall_s"] == 20.0 and s["cpu_main_s"] == 9.0 and s["cpu_children_s"] == 4.8
+    assert s["jobs"] == 3 and s["cpu_jobs_s"] == 4.5 and s["first_job_after_s"] == 1.0
+    assert s["scripts"] == {
+        "fig1_model": {"jobs": 1, "cpu_s": 2.5, "wall_s": 3.5},
+        "threshold_run": {"jobs": 2, "cpu_s": 2.0, "wall_s": 2.7},
+    }
+    # spawn: 101.0 - 100.99, 101.5 - 101.47, 103.3 - 103.27; shutdown: 103.1 - 103.0, 105.3 - 105.0,
+    # 104.05 - 104.0; gap: only the third job starts after a job's end (103.3 - 103.0)
+    assert s["spawn_ms"] == {"n": 3, "median": 30.0, "p90": 30.0, "sum_s": 0.07}
+    assert s["shutdown_ms"] == {"n": 3, "median": 100.0, "p90": 300.0, "sum_s": 0.45}
+    assert s["gap_ms"] == {"n": 1, "median": 300.0, "p90": 300.0, "sum_s": 0.3}
+    # 0 jobs: 100-101, 105-120; 1: 101-101.5, 103-103.3, 104-105; 2: 101.5-103, 103.3-104
+    assert s["seconds_with_jobs_running"] == {"0": 16.0, "1": 1.8, "2": 2.2}
+
+
+def test_cold_run_names_the_line_it_cannot_read(tmp_path):
+    cold = load_file("benchmarks/cold_run.py")
+    path = tmp_path / "processes.tsv"
+    path.write_text("1\t0.5\t1.0\t2.0\tpython x.py\n2\tnot a number\t1.0\t2.0\tpython y.py\n")
+    with pytest.raises(SystemExit, match=r"processes.tsv:2: not a process line"):
+        cold.read_processes(path)
