@@ -1,5 +1,5 @@
 """Regenerate the README's benchmark tables from runs of ``benchmarks/nmpc_speed.py``,
-``benchmarks/nmpc_structure.py`` and ``benchmarks/job_imports.py``.
+``benchmarks/nmpc_structure.py``, ``benchmarks/job_imports.py`` and ``benchmarks/cold_run.py``.
 
 The tables are not typed: each is this script's rendering of a run's JSON lines, kept in
 ``benchmarks/results/<benchmark>.jsonl`` and written between the README's markers
@@ -11,6 +11,7 @@ Usage::
     python benchmarks/nmpc_speed.py > benchmarks/results/nmpc_speed.jsonl
     python benchmarks/nmpc_structure.py --output benchmarks/results/nmpc_structure.jsonl
     python benchmarks/job_imports.py --output benchmarks/results/job_imports.jsonl
+    python benchmarks/cold_run.py --output benchmarks/results/cold_run.jsonl
     python benchmarks/readme_performance.py            # rewrite the README's blocks
     python benchmarks/readme_performance.py --check    # exit 1 if the README differs
 """
@@ -26,6 +27,7 @@ REPO = Path(__file__).resolve().parents[1]
 RESULTS = REPO / "benchmarks" / "results" / "nmpc_speed.jsonl"
 STRUCTURE_RESULTS = REPO / "benchmarks" / "results" / "nmpc_structure.jsonl"
 IMPORTS_RESULTS = REPO / "benchmarks" / "results" / "job_imports.jsonl"
+COLD_RESULTS = REPO / "benchmarks" / "results" / "cold_run.jsonl"
 
 
 def markers(name: str) -> tuple[str, str]:
@@ -236,10 +238,61 @@ def render_imports(path: Path = IMPORTS_RESULTS) -> str:
     return "\n".join(out) + "\n"
 
 
+def render_cold_run(path: Path = COLD_RESULTS, top: int = 8) -> str:
+    """``benchmarks/cold_run.py``'s run: its totals, the per-job overhead around the jobs, and the
+    ``top`` job scripts by CPU (the others summed in one row)."""
+    info, run = None, None
+    for n, obj in _objects(path):
+        if obj.get("run"):
+            info = obj
+        elif {"commit", "wall_s", "scripts", "gap_ms"} <= set(obj):
+            run = obj
+        else:
+            raise SystemExit(f"{path}:{n}: not a line of cold_run.py")
+    if info is None or run is None:
+        raise SystemExit(f"{path}: no run information or no run")
+    running = ", ".join(f"{k} for {v:g} s" for k, v in run["seconds_with_jobs_running"].items())
+
+    def overhead(key: str, what: str) -> str:
+        o = run[key]
+        return f"{what} {o['median']:g} ms median (90th percentile {o['p90']:g}, {o['sum_s']:g} s in all)"
+
+    out = [
+        _run_line(info, path),
+        "",
+        f"Commit {run['commit']}, `snakemake -c{run['cores']}` of the default target on a fresh clone: "
+        f"{run['wall_s']:g} s wall; CPU (user + system) {run['cpu_main_s']:g} s in the Snakemake process and "
+        f"{run['cpu_children_s']:g} s in its children, of which the {run['jobs']} jobs' Python processes "
+        f"{run['cpu_jobs_s']:g} s. The first job started {run['first_job_after_s']:g} s after the command; "
+        f"jobs running: {running}. Around each job: "
+        + "; ".join(
+            [
+                overhead("spawn_ms", "command to the job's `site`"),
+                overhead("shutdown_ms", "last `atexit` handler to Snakemake's end of the job"),
+                overhead("gap_ms", "a job's end to the next job's start"),
+            ]
+        )
+        + ".",
+        "",
+        "| job script | jobs | CPU s | wall s | shutdown ms (median) |",
+        "| --- | --- | --- | --- | --- |",
+    ]
+    scripts = list(run["scripts"].items())
+    for name, r in scripts[:top]:
+        out.append(f"| {name} | {r['jobs']} | {r['cpu_s']:g} | {r['wall_s']:g} | {r.get('shutdown_ms_median', '-')} |")
+    rest = scripts[top:]
+    if rest:
+        jobs = sum(r["jobs"] for _, r in rest)
+        cpu, wall = sum(r["cpu_s"] for _, r in rest), sum(r["wall_s"] for _, r in rest)
+        out.append(f"| {len(rest)} others | {jobs} | {cpu:.1f} | {wall:.1f} | - |")
+    return "\n".join(out) + "\n"
+
+
 BLOCKS = {
     "nmpc_speed": (RESULTS, render),
     "nmpc_structure": (STRUCTURE_RESULTS, render_structure),
     "job_imports": (IMPORTS_RESULTS, render_imports),
+    "cold_run": (COLD_RESULTS, render_cold_run),
 }
 """Benchmark name -> (its committed run, its rendering): one README block each."""
 

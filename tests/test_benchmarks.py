@@ -304,8 +304,8 @@ def test_cold_run_summary_of_synthetic_records():
     assert s["wall_s"] == 20.0 and s["cpu_main_s"] == 9.0 and s["cpu_children_s"] == 4.8
     assert s["jobs"] == 3 and s["cpu_jobs_s"] == 4.5 and s["first_job_after_s"] == 1.0
     assert s["scripts"] == {
-        "fig1_model": {"jobs": 1, "cpu_s": 2.5, "wall_s": 3.5},
-        "threshold_run": {"jobs": 2, "cpu_s": 2.0, "wall_s": 2.7},
+        "fig1_model": {"jobs": 1, "cpu_s": 2.5, "wall_s": 3.5, "shutdown_ms_median": 300.0},
+        "threshold_run": {"jobs": 2, "cpu_s": 2.0, "wall_s": 2.7, "shutdown_ms_median": 75.0},
     }
     # spawn: 101.0 - 100.99, 101.5 - 101.47, 103.3 - 103.27; shutdown: 103.1 - 103.0, 105.3 - 105.0,
     # 104.05 - 104.0; gap: only the third job starts after a job's end (103.3 - 103.0)
@@ -322,3 +322,41 @@ def test_cold_run_names_the_line_it_cannot_read(tmp_path):
     path.write_text("1\t0.5\t1.0\t2.0\tpython x.py\n2\tnot a number\t1.0\t2.0\tpython y.py\n")
     with pytest.raises(SystemExit, match=r"processes.tsv:2: not a process line"):
         cold.read_processes(path)
+
+
+def test_the_cold_run_table_is_a_run_of_the_default_target_on_two_cores():
+    """benchmarks/results/cold_run.jsonl is one run of cold_run.py without targets (the default
+    target), on 2 cores, every job matched to its command (spawn and shutdown for each)."""
+    rp = load_file("benchmarks/readme_performance.py")
+    (_, info), (_, run) = list(rp._objects(rp.COLD_RESULTS))
+    assert info["run"] and info["command"] == "python benchmarks/cold_run.py --output benchmarks/results/cold_run.jsonl"
+    assert run["cores"] == 2 and run["jobs"] == sum(s["jobs"] for s in run["scripts"].values())
+    assert run["spawn_ms"]["n"] == run["shutdown_ms"]["n"] == run["jobs"]
+
+
+def test_the_cold_run_table_sums_the_scripts_below_the_top(tmp_path):
+    """render_cold_run lists the top scripts by CPU and sums the others in one row."""
+    import json
+
+    rp = load_file("benchmarks/readme_performance.py")
+    rp.REPO = tmp_path
+    info = {"run": True, "command": "python benchmarks/cold_run.py", "date_utc": "2026-12-20 00:00"}
+    info |= {"cpu": "x", "cores": 2, "load_average_1min_at_start": 0.1, "casadi": "3.8.2"}
+    o = {"n": 3, "median": 1.5, "p90": 2.0, "sum_s": 0.5}
+    run = {"commit": "abc", "cores": 2, "wall_s": 10.0, "cpu_main_s": 1.0, "cpu_children_s": 15.0, "jobs": 4}
+    run |= {"cpu_jobs_s": 14.0, "first_job_after_s": 1.0, "seconds_with_jobs_running": {"0": 1.0, "2": 9.0}}
+    run |= {"spawn_ms": o, "shutdown_ms": o, "gap_ms": o}
+    run["scripts"] = {
+        "a": {"jobs": 1, "cpu_s": 8.0, "wall_s": 8.0, "shutdown_ms_median": 40.0},
+        "b": {"jobs": 2, "cpu_s": 4.0, "wall_s": 4.5},
+        "c": {"jobs": 1, "cpu_s": 2.0, "wall_s": 2.25, "shutdown_ms_median": 9.0},
+    }
+    path = tmp_path / "run.jsonl"
+    path.write_text(json.dumps(info) + "\n" + json.dumps(run) + "\n")
+    out = rp.render_cold_run(path, top=1).splitlines()
+    assert out[-3:] == [
+        "| --- | --- | --- | --- | --- |",
+        "| a | 1 | 8 | 8 | 40.0 |",
+        "| 2 others | 3 | 6.0 | 6.8 | - |",
+    ]
+    assert "jobs running: 0 for 1 s, 2 for 9 s." in out[2]
