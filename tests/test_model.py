@@ -179,9 +179,9 @@ def test_vectorised_and_casadi_dynamics_equal_the_scalar_one(params, opt):
         for j in range(2):
             ref = dynamics(X[i, j], U[i, j], params, options=opt)
             np.testing.assert_allclose(out[i, j], ref, rtol=1e-12, atol=1e-12)
-            np.testing.assert_allclose(np.ravel(f(X[i, j], U[i, j])), ref, rtol=1e-12, atol=1e-12)
+            np.testing.assert_allclose(f(X[i, j], U[i, j]).full().ravel(), ref, rtol=1e-12, atol=1e-12)
             refF = dynamics(X[i, j], U[i, j], params, force=25.0, options=opt)
-            np.testing.assert_allclose(np.ravel(fF(X[i, j], U[i, j], 25.0)), refF, rtol=1e-12, atol=1e-12)
+            np.testing.assert_allclose(fF(X[i, j], U[i, j], 25.0).full().ravel(), refF, rtol=1e-12, atol=1e-12)
             np.testing.assert_allclose(dynamics_vectorised(X[i, j], U[i, j], params, 25.0, opt), refF, rtol=1e-12)
 
 
