@@ -1,4 +1,4 @@
-"""Where a cold ``snakemake`` run of the default target spends its time: per job script, and between jobs.
+"""Where a cold ``snakemake`` run spends its time: per job script, and between jobs.
 
     python benchmarks/cold_run.py [--commit REV] [--cores N] [--output FILE] [TARGET ...]
 
@@ -9,25 +9,29 @@ two hooks, each writing to a file of the temporary directory:
   (user + system) at exit, the time it reached ``site`` and the time of its last ``atexit`` handler,
   and its command line;
 * this script as Snakemake's command line (``--wrap``): in the Snakemake process it records when the
-  local executor's worker thread starts and finishes a job (``run_wrapper``) and when it starts a
-  command (``subprocess.Popen``), and at the end the resource usage of the process and its children.
+  local executor starts a command (``subprocess.Popen``), when a wait for a command returns
+  (``Popen.wait``) and when the executor's job function returns (``run_wrapper``), each with its worker
+  thread, and at the end the resource usage of the process and its children.
 
 Prints (and with ``--output`` writes) the run line, as the NMPC benchmarks print it, and one JSON
-object (:func:`summarise`): the wall time and CPU of the run, per job script its jobs, CPU and wall
-time, the time in which 0, 1, 2, ... jobs ran, and the per-job overhead around the jobs:
-``spawn_ms`` (a job's command started until its Python reached ``site``: the shell and the
-interpreter's start), ``shutdown_ms`` (its last ``atexit`` handler until Snakemake saw the job end:
-the interpreter's shutdown and Snakemake's wait), ``gap_ms`` (the last end of a job before a job's
-start until that start), each as median, 90th percentile and sum (and per job script the median
-``shutdown_ms``). A job script is named by the script
-file Snakemake runs (``initial_angle_run`` serves two rules). The hooks cost the jobs the ``atexit``
-call and one line of a file each.
+object (:func:`summarise`): the targets, the wall time (from the wrapper's ``site`` to its last
+record) and CPU of the run, per job script its jobs, CPU, wall time and median ``shutdown``, the time
+in which 0, 1, 2, ... jobs ran, and per job (median, 90th percentile and sum): ``spawn_ms`` (its
+command started until its Python reached ``site``: the shell and the interpreter's start),
+``exit_ms`` (its last ``atexit`` handler until Snakemake's wait for the shell returned: the
+interpreter's shutdown and the shell's exit), ``shutdown_ms`` (the same until Snakemake's job function
+returned), ``gap_ms`` (the latest end of a job before a job's start until that start) and the gaps'
+parts (``gap_parts_s``, :func:`summarise`). A job script is named by the script file Snakemake runs
+(``initial_angle_run`` serves two rules). The hooks cost the jobs the ``atexit`` call and one line of
+a file each.
 """
 
 from __future__ import annotations
 
 import argparse
+import bisect
 import json
+import math
 import os
 import re
 import statistics
@@ -73,20 +77,27 @@ def _wrap(events: str, args: list[str]) -> int:
 
     @functools.wraps(run_wrapper)
     def logged(*a, **k):
-        event("job>")
         try:
             return run_wrapper(*a, **k)
         finally:
             event("job<")
 
     local.run_wrapper = logged
-    popen = subprocess.Popen.__init__
+    popen, wait = subprocess.Popen.__init__, subprocess.Popen.wait
 
-    def logged_popen(self, cmd, *a, **k):
-        event("popen", " ".join(cmd) if isinstance(cmd, list | tuple) else str(cmd))
-        popen(self, cmd, *a, **k)
+    def logged_popen(self, *a, **k):
+        cmd = a[0] if a else k.get("args", "")
+        event("popen", " ".join(map(str, cmd)) if isinstance(cmd, list | tuple) else str(cmd))
+        popen(self, *a, **k)
 
-    subprocess.Popen.__init__ = logged_popen
+    def logged_wait(self, *a, **k):
+        try:
+            return wait(self, *a, **k)
+        finally:
+            cmd = self.args
+            event("wait<", " ".join(map(str, cmd)) if isinstance(cmd, list | tuple) else str(cmd))
+
+    subprocess.Popen.__init__, subprocess.Popen.wait = logged_popen, logged_wait
     sys.argv = ["snakemake", *args]
     try:
         main()
@@ -124,53 +135,73 @@ def read_events(path: Path) -> list[tuple[float, str, str, str]]:
 
 
 def _stats(values_s: list[float]) -> dict:
+    """n, median and 90th percentile (nearest rank) in ms, and the sum in s."""
     if not values_s:
         return {"n": 0}
     v = sorted(values_s)
     return {
         "n": len(v),
         "median": round(statistics.median(v) * 1e3, 1),
-        "p90": round(v[min(len(v) - 1, int(0.9 * len(v)))] * 1e3, 1),
+        "p90": round(v[math.ceil(0.9 * len(v)) - 1] * 1e3, 1),
         "sum_s": round(sum(v), 2),
     }
 
 
 def summarise(processes: list[dict], events: list[tuple[float, str, str, str]]) -> dict:
-    """The run's summary from the two hooks' records (the module doc says what each entry is)."""
-    jobs = {}
+    """The run's summary from the two hooks' records (the module doc says what each entry is).
+
+    A job is a process whose command line names a script of ``.snakemake/scripts``; its command is
+    the ``popen`` event naming that script, the first ``wait<`` naming it is the shell seen to exit,
+    and the next ``job<`` on the command's worker thread is Snakemake's job function returning. A gap, from the
+    latest end of a job ``P`` before a job ``J`` started until that start, is split into
+    ``P``'s exit (``P``'s last ``atexit`` handler until ``wait<``), ``P``'s end in Snakemake
+    (``wait<`` until ``job<``), Snakemake until ``J``'s command and ``J``'s spawn, when these
+    events are in this order; a gap whose events are not (``J`` started by another job's end, say)
+    is counted as not split."""
+    jobs: dict[str, dict] = {}
     for p in processes:
         m = _SCRIPT.search(p["argv"])
         if m:
+            if m.group(1) in jobs:
+                raise SystemExit(f"two processes ran the script {m.group(1)}: {p['argv'][:120]!r}")
             jobs[m.group(1)] = p | {"script": m.group(2)}
+    times = [t for t, _, _, _ in events]
+    t0, t1 = min(times + [p["start"] for p in processes]), max(times + [p["end"] for p in processes])
     rusage = [json.loads(what) for _, _, kind, what in events if kind == "rusage"]
-    starts = [t for t, _, kind, _ in events]
-    t0, t1 = min(starts + [p["start"] for p in processes]), max(starts + [p["end"] for p in processes])
-    # each worker thread: popen of a job's command, then that job's end (job<)
-    spawn, shutdown, pending = [], [], {}
+    pending: dict[str, dict] = {}  # worker thread -> its job, from its command until job<
     for t, thread, kind, what in events:
-        if kind == "popen":
-            m = _SCRIPT.search(what)
-            if m and m.group(1) in jobs:
-                pending[thread] = jobs[m.group(1)]
-                spawn.append(jobs[m.group(1)]["start"] - t)
+        m = _SCRIPT.search(what) if kind in ("popen", "wait<") else None
+        job = jobs.get(m.group(1)) if m else None
+        if kind == "popen" and job is not None:
+            job["popen"], pending[thread] = t, job
+        elif kind == "wait<" and job is not None:
+            job.setdefault("wait", t)
         elif kind == "job<" and thread in pending:
-            job = pending.pop(thread)
-            job["shutdown"] = t - job["end"]
-            shutdown.append(job["shutdown"])
+            pending.pop(thread)["done"] = t
+    traced = [j for j in jobs.values() if {"popen", "wait", "done"} <= set(j)]
     per_script: dict[str, dict] = defaultdict(lambda: {"jobs": 0, "cpu_s": 0.0, "wall_s": 0.0, "shutdown": []})
     for j in jobs.values():
         s = per_script[j["script"]]
         s["jobs"] += 1
         s["cpu_s"] += j["cpu_s"]
         s["wall_s"] += j["end"] - j["start"]
-        s["shutdown"] += [j["shutdown"]] if "shutdown" in j else []
+        s["shutdown"] += [j["done"] - j["end"]] if "done" in j else []
     ordered = sorted(jobs.values(), key=lambda j: j["start"])
-    ends = sorted(j["end"] for j in ordered)
-    gaps = []
+    by_end = sorted(ordered, key=lambda j: j["end"])
+    ends = [j["end"] for j in by_end]
+    gaps, parts, unsplit = [], defaultdict(float), 0
     for j in ordered:
-        before = [e for e in ends if e <= j["start"]]
-        if before:
-            gaps.append(j["start"] - before[-1])
+        i = bisect.bisect_right(ends, j["start"])
+        if not i:
+            continue
+        prev = by_end[i - 1]
+        gaps.append(j["start"] - prev["end"])
+        marks = [prev["end"], prev.get("wait"), prev.get("done"), j.get("popen"), j["start"]]
+        if None in marks or marks != sorted(marks):
+            unsplit += 1
+            continue
+        for name, a, b in zip(("exit", "end_in_snakemake", "to_next_command", "spawn"), marks, marks[1:]):
+            parts[name] += b - a
     running: dict[int, float] = defaultdict(float)
     edges = sorted([(j["start"], 1) for j in ordered] + [(j["end"], -1) for j in ordered])
     level, last = 0, t0
@@ -183,14 +214,18 @@ def summarise(processes: list[dict], events: list[tuple[float, str, str, str]]) 
         "cpu_main_s": round(rusage[-1][0], 1) if rusage else None,
         "cpu_children_s": round(rusage[-1][1], 1) if rusage else None,
         "jobs": len(jobs),
+        "jobs_traced": len(traced),
         "cpu_jobs_s": round(sum(j["cpu_s"] for j in jobs.values()), 1),
         "first_job_after_s": round(ordered[0]["start"] - t0, 1) if ordered else None,
         "seconds_with_jobs_running": {str(k): round(v, 1) for k, v in sorted(running.items())},
-        "spawn_ms": _stats(spawn),
-        "shutdown_ms": _stats(shutdown),
+        "spawn_ms": _stats([j["start"] - j["popen"] for j in traced]),
+        "exit_ms": _stats([j["wait"] - j["end"] for j in traced]),
+        "shutdown_ms": _stats([j["done"] - j["end"] for j in traced]),
         "gap_ms": _stats(gaps),
+        "gap_parts_s": {k: round(parts[k], 2) for k in ("exit", "end_in_snakemake", "to_next_command", "spawn")},
+        "gaps_not_split": unsplit,
         "scripts": {
-            k: {"jobs": v["jobs"], "cpu_s": round(v["cpu_s"], 1), "wall_s": round(v["wall_s"], 1)}
+            k: {"jobs": v["jobs"], "cpu_s": round(v["cpu_s"], 3), "wall_s": round(v["wall_s"], 3)}
             | ({"shutdown_ms_median": round(statistics.median(v["shutdown"]) * 1e3, 1)} if v["shutdown"] else {})
             for k, v in sorted(per_script.items(), key=lambda kv: -kv[1]["cpu_s"])
         },
@@ -215,16 +250,19 @@ def main(argv=None) -> int:
         tree, hook = Path(tmp) / "tree", Path(tmp) / "hook"
         subprocess.run(["git", "clone", "-q", str(REPO), str(tree)], check=True)
         subprocess.run(["git", "-C", str(tree), "checkout", "-q", a.commit], check=True)
-        sha = subprocess.run(["git", "-C", str(tree), "rev-parse", "--short", "HEAD"], capture_output=True, text=True)
+        sha = subprocess.run(
+            ["git", "-C", str(tree), "rev-parse", "--short", "HEAD"], capture_output=True, text=True, check=True
+        )
         hook.mkdir()
         processes, events = Path(tmp) / "processes.tsv", Path(tmp) / "events.tsv"
         (hook / "sitecustomize.py").write_text(SITECUSTOMIZE.format(path=str(processes)))
-        env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(tree / "src"), str(hook)]))
+        path = [str(tree / "src"), str(hook), *filter(None, [os.environ.get("PYTHONPATH")])]
+        env = dict(os.environ, PYTHONPATH=os.pathsep.join(path))
         cmd = [sys.executable, str(Path(__file__).resolve()), "--wrap", str(events), f"-c{a.cores}", *a.targets]
         run = subprocess.run(cmd, cwd=tree, env=env, capture_output=True, text=True)
         if run.returncode != 0:
             raise SystemExit(f"snakemake failed in {tree} (exit {run.returncode}):\n{run.stderr[-3000:]}")
-        result = {"commit": sha.stdout.strip(), "cores": a.cores} | summarise(
+        result = {"commit": sha.stdout.strip(), "cores": a.cores, "targets": a.targets} | summarise(
             read_processes(processes), read_events(events)
         )
     text = json.dumps(info) + "\n" + json.dumps(result) + "\n"

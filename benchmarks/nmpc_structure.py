@@ -20,7 +20,8 @@ each in a closed loop from 45 deg on the ODE plant, next to the controller's own
 (:func:`gauss_newton_hess_lag`: the cost's constant Hessian alone, positive semi-definite,
 so HPIPM gets convex QPs), the latter on the compact NLP too. The compact NLP runs twice more
 with the exact Hessian convexified by ``sqpmethod`` (``convexify_strategy`` 'regularize' and
-'eigen-clip', :data:`CONVEXIFIED`); their lines carry the solver statuses. Prints one JSON object per
+'eigen-clip', :data:`CONVEXIFIED`); their lines carry the controller's solve statuses, how many
+solver calls returned and how often the solver's ``stats()`` raised after one. Prints one JSON object per
 configuration (median/max ms per solve, iterations, failures, max pitch difference to the
 controller's default; for the lifted configurations the solver's build time, ``build_s``, and for
 fatrop its own timers per solve, ``time_split_ms``). HPIPM runs once more with ``inf: 1e4`` instead of the interface's
@@ -353,17 +354,36 @@ CONVEXIFIED = (
 alternative to the Gauss-Newton Hessian that the speed issue names."""
 
 
+def _last_line(exc: BaseException, limit: int) -> str:
+    """The last non-blank line of ``exc``'s message (CasADi's carry a traceback first), at most ``limit`` long."""
+    lines = str(exc).strip().splitlines()
+    return lines[-1][:limit] if lines else ""
+
+
 def _convexified_row(name: str, strategy: str, theta0: float, P, u_max, dt, x0, duration, ref) -> None:
     """One closed loop of the controller with ``convexify_strategy`` = ``strategy``. Its line adds the
-    controller's solver statuses and, when ``stats()`` of the solver raises after a solve (the
-    controller then counts the solve as failed), the error's last line as ``stats_error``."""
+    controller's solve statuses, how many of the solver's calls returned (``calls_returned``) and,
+    after each returned call, whether the solver's ``stats()`` raised (``stats_errors``: the error's
+    last line and how often; the controller counts such a solve as failed)."""
     ctrl = NMPCController(P, u_max, dt, replace(NMPCSettings(), solver_options={"convexify_strategy": strategy}))
-    rec = simulate(ctrl, ODEPlant(P), x0, duration, dt)
-    extra = {"statuses": ctrl.statistics()["statuses"]}
+    pr, returned, errors = ctrl.problem, [0], {}
+    call = pr.call
+
+    def counted(*args):
+        out = call(*args)
+        returned[0] += 1
+        try:
+            pr.solver.stats()
+        except RuntimeError as exc:
+            errors[_last_line(exc, 200)] = errors.get(_last_line(exc, 200), 0) + 1
+        return out
+
+    pr.call = counted
     try:
-        ctrl.problem.solver.stats()
-    except RuntimeError as exc:
-        extra["stats_error"] = str(exc).strip().splitlines()[-1][:200]
+        rec = simulate(ctrl, ODEPlant(P), x0, duration, dt)
+    finally:
+        del pr.call  # the problem may be cached for the process: its own method again
+    extra = {"statuses": ctrl.statistics()["statuses"], "calls_returned": returned[0], "stats_errors": errors}
     _emit_controller_row(name, theta0, ctrl, rec, ref, extra)
 
 
@@ -454,7 +474,7 @@ def _run_angle(theta0: float, duration: float, gn_max_iter: int) -> None:
                 {
                     "config": name,
                     "theta0_deg": theta0,
-                    "error": f"{type(exc).__name__}: {str(exc).splitlines()[-1][:300]}",
+                    "error": f"{type(exc).__name__}: {_last_line(exc, 300)}",
                 }
             )
             continue

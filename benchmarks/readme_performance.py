@@ -201,10 +201,13 @@ def render_structure(path: Path = STRUCTURE_RESULTS) -> str:
         if rs:
             degs = " / ".join(f"{r['theta0_deg']:g}" for r in rs)
             counts = " / ".join(", ".join(f"{k} {v}" for k, v in sorted(r["statuses"].items())) for r in rs)
-            raised = sorted({r["stats_error"] for r in rs if "stats_error" in r})
             line = f"- {c} ({degs} deg), the controller's solve statuses: {counts}"
-            if raised:
-                line += "; the solver's `stats()` raised after the solves: " + "; ".join(f"`{m}`" for m in raised)
+            if all("calls_returned" in r for r in rs):
+                line += "; solver calls returned: " + " / ".join(str(r["calls_returned"]) for r in rs)
+                raised = {m for r in rs for m in r.get("stats_errors", {})}
+                for m in sorted(raised):
+                    n = " / ".join(str(r.get("stats_errors", {}).get(m, 0)) for r in rs)
+                    line += f"; after {n} of them the solver's `stats()` raised `{m}`"
             out.append(line + ".")
     for e in errors:
         out.append(f"- {e['config']} ({e['theta0_deg']:g} deg) did not build: {e['error'][:160]}")
@@ -239,52 +242,67 @@ def render_imports(path: Path = IMPORTS_RESULTS) -> str:
 
 
 def render_cold_run(path: Path = COLD_RESULTS, top: int = 8) -> str:
-    """``benchmarks/cold_run.py``'s run: its totals, the per-job overhead around the jobs, and the
-    ``top`` job scripts by CPU (the others summed in one row)."""
+    """``benchmarks/cold_run.py``'s run: its totals, the per-job times around the jobs and the parts of
+    the gaps between them, and the ``top`` job scripts by CPU (the others summed in one row)."""
     info, run = None, None
     for n, obj in _objects(path):
         if obj.get("run"):
             info = obj
-        elif {"commit", "wall_s", "scripts", "gap_ms"} <= set(obj):
+        elif {"commit", "wall_s", "scripts", "gap_ms", "gap_parts_s"} <= set(obj):
             run = obj
         else:
             raise SystemExit(f"{path}:{n}: not a line of cold_run.py")
     if info is None or run is None:
         raise SystemExit(f"{path}: no run information or no run")
     running = ", ".join(f"{k} for {v:g} s" for k, v in run["seconds_with_jobs_running"].items())
+    targets = " ".join(f"`{t}`" for t in run["targets"]) or "the default target"
 
-    def overhead(key: str, what: str) -> str:
+    def per_job(key: str, what: str) -> str:
         o = run[key]
-        return f"{what} {o['median']:g} ms median (90th percentile {o['p90']:g}, {o['sum_s']:g} s in all)"
+        return f"{what} {o['median']:g} ms (90th percentile {o['p90']:g}, {o['sum_s']:g} s in all)"
 
+    parts = run["gap_parts_s"]
     out = [
         _run_line(info, path),
         "",
-        f"Commit {run['commit']}, `snakemake -c{run['cores']}` of the default target on a fresh clone: "
+        f"Commit {run['commit']}, `snakemake -c{run['cores']}` of {targets} on a fresh clone: "
         f"{run['wall_s']:g} s wall; CPU (user + system) {run['cpu_main_s']:g} s in the Snakemake process and "
         f"{run['cpu_children_s']:g} s in its children, of which the {run['jobs']} jobs' Python processes "
-        f"{run['cpu_jobs_s']:g} s. The first job started {run['first_job_after_s']:g} s after the command; "
-        f"jobs running: {running}. Around each job: "
+        f"{run['cpu_jobs_s']:g} s. The first job reached `site` {run['first_job_after_s']:g} s after the "
+        f"wrapper did; jobs running: {running}. Per job ({run['jobs_traced']} traced), median: "
         + "; ".join(
             [
-                overhead("spawn_ms", "command to the job's `site`"),
-                overhead("shutdown_ms", "last `atexit` handler to Snakemake's end of the job"),
-                overhead("gap_ms", "a job's end to the next job's start"),
+                per_job("spawn_ms", "command to the job's `site`"),
+                per_job("exit_ms", "the job's last `atexit` handler to the shell seen to exit"),
+                per_job("shutdown_ms", "to Snakemake's end of the job"),
+                per_job("gap_ms", "the latest job end before a job's start to that start"),
             ]
         )
-        + ".",
+        + f". The gaps, split where their events are in order ({run['gaps_not_split']} not): "
+        f"{parts['exit']:g} s the ending job's exit, {parts['end_in_snakemake']:g} s its end in Snakemake, "
+        f"{parts['to_next_command']:g} s until the next job's command, {parts['spawn']:g} s its spawn.",
         "",
         "| job script | jobs | CPU s | wall s | shutdown ms (median) |",
         "| --- | --- | --- | --- | --- |",
     ]
     scripts = list(run["scripts"].items())
+
+    def row(name: str, jobs: int, cpu: float, wall: float, shutdown) -> str:
+        return f"| {name} | {jobs} | {cpu:.1f} | {wall:.1f} | {'-' if shutdown is None else f'{shutdown:.0f}'} |"
+
     for name, r in scripts[:top]:
-        out.append(f"| {name} | {r['jobs']} | {r['cpu_s']:g} | {r['wall_s']:g} | {r.get('shutdown_ms_median', '-')} |")
+        out.append(row(name, r["jobs"], r["cpu_s"], r["wall_s"], r.get("shutdown_ms_median")))
     rest = scripts[top:]
     if rest:
-        jobs = sum(r["jobs"] for _, r in rest)
-        cpu, wall = sum(r["cpu_s"] for _, r in rest), sum(r["wall_s"] for _, r in rest)
-        out.append(f"| {len(rest)} others | {jobs} | {cpu:.1f} | {wall:.1f} | - |")
+        out.append(
+            row(
+                f"{len(rest)} others",
+                sum(r["jobs"] for _, r in rest),
+                sum(r["cpu_s"] for _, r in rest),
+                sum(r["wall_s"] for _, r in rest),
+                None,
+            )
+        )
     return "\n".join(out) + "\n"
 
 

@@ -211,7 +211,8 @@ def test_the_structure_table_renders_fatrops_own_timers(tmp_path):
 
 def test_the_structure_table_renders_the_solve_statuses_and_the_stats_error(tmp_path):
     """A synthetic run: a row with solver statuses (the convexified Hessians) gets a line below the
-    table with each angle's counts, sorted by status, and the distinct ``stats()`` errors once."""
+    table with each angle's counts, sorted by status, the solver calls that returned, and per distinct
+    ``stats()`` error how often it was raised at each angle."""
     import json
 
     readme = load_file("benchmarks/readme_performance.py")
@@ -223,13 +224,14 @@ def test_the_structure_table_renders_the_solve_statuses_and_the_stats_error(tmp_
     for theta0, statuses in ((45.0, {"b_status": 1, "a_status": 2}), (35.0, {"a_status": 3})):
         lines.append({"config": "default", "theta0_deg": theta0, "median_ms": 3.0, **base, "reference": True})
         lines.append({"config": "cvx", "theta0_deg": theta0, "median_ms": 6.0, **base, "reference": False})
-        lines[-1] |= {"statuses": statuses, "stats_error": "null string"}
+        lines[-1] |= {"statuses": statuses, "calls_returned": 3 if theta0 == 45.0 else 4}
+        lines[-1] |= {"stats_errors": {"null string": 3} if theta0 == 45.0 else {}}
     path = tmp_path / "run.jsonl"
     path.write_text("".join(json.dumps(x) + "\n" for x in lines))
     out = readme.render_structure(path).splitlines()
     assert [x for x in out if "solve statuses" in x] == [
         "- cvx (45 / 35 deg), the controller's solve statuses: a_status 2, b_status 1 / a_status 3; "
-        "the solver's `stats()` raised after the solves: `null string`."
+        "solver calls returned: 3 / 4; after 3 / 0 of them the solver's `stats()` raised `null string`."
     ]
 
 
@@ -277,43 +279,60 @@ def test_the_imports_table_is_a_run_of_the_default_commits():
 
 def test_cold_run_summary_of_synthetic_records():
     """benchmarks/cold_run.py on hand-made hook records whose answers are known: two worker threads,
-    three jobs of two scripts (one with a shell command that is not a job), the Snakemake process
-    itself, and its resource usage line."""
+    four jobs of three scripts, one of them without its command in the events (not traced), a
+    command that is not a job waited for on a job's thread before that job's shell exits, a command
+    naming a script no process ran, and the wrapper's end after its resource usage line."""
     cold = load_file("benchmarks/cold_run.py")
-    d = ".snakemake/scripts"
+    d = "/t/.snakemake/scripts"
+    a, b, c = f"{d}/tmpa1.threshold_run.py", f"{d}/tmpb2.fig1_model.py", f"{d}/tmpc3.threshold_run.py"
     processes = [
-        {"pid": 1, "cpu_s": 9.0, "start": 100.0, "end": 120.0, "argv": "cold_run.py --wrap ev -c2"},
-        {"pid": 2, "cpu_s": 1.5, "start": 101.0, "end": 103.0, "argv": f"/t/{d}/tmpa1.threshold_run.py"},
-        {"pid": 3, "cpu_s": 2.5, "start": 101.5, "end": 105.0, "argv": f"/t/{d}/tmpb2.fig1_model.py"},
-        {"pid": 4, "cpu_s": 0.5, "start": 103.3, "end": 104.0, "argv": f"/t/{d}/tmpc3.threshold_run.py"},
+        {"pid": 1, "cpu_s": 9.0, "start": 100.0, "end": 119.5, "argv": "cold_run.py --wrap ev -c2"},
+        {"pid": 2, "cpu_s": 1.5, "start": 101.0, "end": 103.0, "argv": a},
+        {"pid": 3, "cpu_s": 2.5, "start": 101.5, "end": 105.0, "argv": b},
+        {"pid": 4, "cpu_s": 0.5, "start": 103.3, "end": 104.0, "argv": c},
+        {"pid": 5, "cpu_s": 0.25, "start": 106.0, "end": 106.5, "argv": f"{d}/tmpd4.table1_parameters.py"},
     ]
     events = [
-        (100.98, "A", "job>", ""),
-        (100.99, "A", "popen", f"set -euo pipefail;  python /t/{d}/tmpa1.threshold_run.py"),
-        (101.45, "B", "job>", ""),
-        (101.47, "B", "popen", f"python /t/{d}/tmpb2.fig1_model.py"),
+        (100.99, "A", "popen", f"set -euo pipefail;  python {a}"),
+        (101.2, "A", "popen", "uname -p"),
+        (101.21, "A", "wait<", "uname -p"),
+        (101.47, "B", "popen", f"python {b}"),
+        (103.05, "A", "wait<", f"set -euo pipefail;  python {a}"),
         (103.1, "A", "job<", ""),
-        (103.2, "A", "popen", "uname -p"),
-        (103.25, "A", "job>", ""),
-        (103.27, "A", "popen", f"python /t/{d}/tmpc3.threshold_run.py"),
+        (103.25, "A", "popen", f"python {c}"),
+        (104.02, "A", "wait<", f"python {c}"),
         (104.05, "A", "job<", ""),
+        (105.1, "B", "wait<", f"python {b}"),
         (105.3, "B", "job<", ""),
-        (120.0, "M", "rusage", "[9.0, 4.75]"),
+        (105.9, "A", "popen", f"python {d}/tmpz9.ghost.py"),
+        (106.7, "A", "job<", ""),
+        (119.0, "M", "rusage", "[9.0, 4.75]"),
     ]
     s = cold.summarise(processes, events)
-    assert s["wall_s"] == 20.0 and s["cpu_main_s"] == 9.0 and s["cpu_children_s"] == 4.8
-    assert s["jobs"] == 3 and s["cpu_jobs_s"] == 4.5 and s["first_job_after_s"] == 1.0
+    assert s["wall_s"] == 19.5 and s["cpu_main_s"] == 9.0 and s["cpu_children_s"] == 4.8
+    assert s["jobs"] == 4 and s["jobs_traced"] == 3 and s["cpu_jobs_s"] == 4.8 and s["first_job_after_s"] == 1.0
     assert s["scripts"] == {
         "fig1_model": {"jobs": 1, "cpu_s": 2.5, "wall_s": 3.5, "shutdown_ms_median": 300.0},
         "threshold_run": {"jobs": 2, "cpu_s": 2.0, "wall_s": 2.7, "shutdown_ms_median": 75.0},
+        "table1_parameters": {"jobs": 1, "cpu_s": 0.25, "wall_s": 0.5},
     }
-    # spawn: 101.0 - 100.99, 101.5 - 101.47, 103.3 - 103.27; shutdown: 103.1 - 103.0, 105.3 - 105.0,
-    # 104.05 - 104.0; gap: only the third job starts after a job's end (103.3 - 103.0)
-    assert s["spawn_ms"] == {"n": 3, "median": 30.0, "p90": 30.0, "sum_s": 0.07}
+    # spawn 0.01, 0.03, 0.05; exit 0.05, 0.1, 0.02; shutdown 0.1, 0.3, 0.05 (a1, b2, c3)
+    assert s["spawn_ms"] == {"n": 3, "median": 30.0, "p90": 50.0, "sum_s": 0.09}
+    assert s["exit_ms"] == {"n": 3, "median": 50.0, "p90": 100.0, "sum_s": 0.17}
     assert s["shutdown_ms"] == {"n": 3, "median": 100.0, "p90": 300.0, "sum_s": 0.45}
-    assert s["gap_ms"] == {"n": 1, "median": 300.0, "p90": 300.0, "sum_s": 0.3}
-    # 0 jobs: 100-101, 105-120; 1: 101-101.5, 103-103.3, 104-105; 2: 101.5-103, 103.3-104
-    assert s["seconds_with_jobs_running"] == {"0": 16.0, "1": 1.8, "2": 2.2}
+    # c3 starts 0.3 s after a1's end, d4 1.0 s after b2's: only the first is split (d4 has no command)
+    assert s["gap_ms"] == {"n": 2, "median": 650.0, "p90": 1000.0, "sum_s": 1.3}
+    assert s["gap_parts_s"] == {"exit": 0.05, "end_in_snakemake": 0.05, "to_next_command": 0.15, "spawn": 0.05}
+    assert s["gaps_not_split"] == 1
+    # 0 jobs: 100-101, 105-106, 106.5-119.5; 1: 101-101.5, 103-103.3, 104-105, 106-106.5; 2: the rest
+    assert s["seconds_with_jobs_running"] == {"0": 15.0, "1": 2.3, "2": 2.2}
+
+
+def test_cold_run_refuses_two_processes_of_one_script():
+    cold = load_file("benchmarks/cold_run.py")
+    p = {"pid": 2, "cpu_s": 1.0, "start": 1.0, "end": 2.0, "argv": "/t/.snakemake/scripts/tmpa1.threshold_run.py"}
+    with pytest.raises(SystemExit, match="two processes ran the script tmpa1"):
+        cold.summarise([p, p | {"pid": 3}], [])
 
 
 def test_cold_run_names_the_line_it_cannot_read(tmp_path):
@@ -322,6 +341,10 @@ def test_cold_run_names_the_line_it_cannot_read(tmp_path):
     path.write_text("1\t0.5\t1.0\t2.0\tpython x.py\n2\tnot a number\t1.0\t2.0\tpython y.py\n")
     with pytest.raises(SystemExit, match=r"processes.tsv:2: not a process line"):
         cold.read_processes(path)
+    path = tmp_path / "events.tsv"
+    path.write_text("1.5\tA\tpopen\tpython x.py\nsoon\tA\tjob<\t\n")
+    with pytest.raises(SystemExit, match=r"events.tsv:2: not an event line"):
+        cold.read_events(path)
 
 
 def test_the_cold_run_table_is_a_run_of_the_default_target_on_two_cores():
@@ -331,11 +354,12 @@ def test_the_cold_run_table_is_a_run_of_the_default_target_on_two_cores():
     (_, info), (_, run) = list(rp._objects(rp.COLD_RESULTS))
     assert info["run"] and info["command"] == "python benchmarks/cold_run.py --output benchmarks/results/cold_run.jsonl"
     assert run["cores"] == 2 and run["jobs"] == sum(s["jobs"] for s in run["scripts"].values())
-    assert run["spawn_ms"]["n"] == run["shutdown_ms"]["n"] == run["jobs"]
+    assert run["targets"] == [] and run["jobs_traced"] == run["spawn_ms"]["n"] == run["exit_ms"]["n"] == run["jobs"]
 
 
 def test_the_cold_run_table_sums_the_scripts_below_the_top(tmp_path):
-    """render_cold_run lists the top scripts by CPU and sums the others in one row."""
+    """render_cold_run lists the top scripts by CPU and sums the others in one row (from the unrounded
+    values), and names the targets (none: the default target)."""
     import json
 
     rp = load_file("benchmarks/readme_performance.py")
@@ -343,20 +367,26 @@ def test_the_cold_run_table_sums_the_scripts_below_the_top(tmp_path):
     info = {"run": True, "command": "python benchmarks/cold_run.py", "date_utc": "2026-12-20 00:00"}
     info |= {"cpu": "x", "cores": 2, "load_average_1min_at_start": 0.1, "casadi": "3.8.2"}
     o = {"n": 3, "median": 1.5, "p90": 2.0, "sum_s": 0.5}
-    run = {"commit": "abc", "cores": 2, "wall_s": 10.0, "cpu_main_s": 1.0, "cpu_children_s": 15.0, "jobs": 4}
-    run |= {"cpu_jobs_s": 14.0, "first_job_after_s": 1.0, "seconds_with_jobs_running": {"0": 1.0, "2": 9.0}}
-    run |= {"spawn_ms": o, "shutdown_ms": o, "gap_ms": o}
+    run = {"commit": "abc", "cores": 2, "targets": [], "wall_s": 10.0, "cpu_main_s": 1.0, "cpu_children_s": 15.0}
+    run |= {"jobs": 4, "jobs_traced": 4, "cpu_jobs_s": 14.0, "first_job_after_s": 1.0}
+    run |= {"seconds_with_jobs_running": {"0": 1.0, "2": 9.0}, "spawn_ms": o, "exit_ms": o, "shutdown_ms": o}
+    run |= {"gap_ms": o, "gaps_not_split": 0}
+    run["gap_parts_s"] = {"exit": 0.25, "end_in_snakemake": 0.125, "to_next_command": 0.5, "spawn": 0.0625}
     run["scripts"] = {
-        "a": {"jobs": 1, "cpu_s": 8.0, "wall_s": 8.0, "shutdown_ms_median": 40.0},
-        "b": {"jobs": 2, "cpu_s": 4.0, "wall_s": 4.5},
-        "c": {"jobs": 1, "cpu_s": 2.0, "wall_s": 2.25, "shutdown_ms_median": 9.0},
+        "a": {"jobs": 1, "cpu_s": 8.0, "wall_s": 8.0, "shutdown_ms_median": 40.4},
+        "b": {"jobs": 2, "cpu_s": 4.04, "wall_s": 4.5},
+        "c": {"jobs": 1, "cpu_s": 2.04, "wall_s": 2.25, "shutdown_ms_median": 9.0},
     }
     path = tmp_path / "run.jsonl"
     path.write_text(json.dumps(info) + "\n" + json.dumps(run) + "\n")
     out = rp.render_cold_run(path, top=1).splitlines()
     assert out[-3:] == [
         "| --- | --- | --- | --- | --- |",
-        "| a | 1 | 8 | 8 | 40.0 |",
-        "| 2 others | 3 | 6.0 | 6.8 | - |",
+        "| a | 1 | 8.0 | 8.0 | 40 |",
+        "| 2 others | 3 | 6.1 | 6.8 | - |",
     ]
-    assert "jobs running: 0 for 1 s, 2 for 9 s." in out[2]
+    assert "`snakemake -c2` of the default target" in out[2] and "jobs running: 0 for 1 s, 2 for 9 s." in out[2]
+    assert "0.25 s the ending job's exit, 0.125 s its end in Snakemake, 0.5 s until the next" in out[2]
+    run["targets"] = ["all", "forensics"]
+    path.write_text(json.dumps(info) + "\n" + json.dumps(run) + "\n")
+    assert "`snakemake -c2` of `all` `forensics` on" in rp.render_cold_run(path).splitlines()[2]

@@ -145,7 +145,7 @@ def test_numpy_casadi_and_vectorised_forms_agree(params):
     U = rng.uniform(-50, 50, 30)
     V = dynamics_vectorised(X, U, params, 5.0)
     for x, u, v in zip(X, U, V):
-        np.testing.assert_allclose(np.array(f(x, u, 5.0)).ravel(), dynamics(x, u, params, 5.0), rtol=1e-13, atol=1e-12)
+        np.testing.assert_allclose(f(x, u, 5.0).full().ravel(), dynamics(x, u, params, 5.0), rtol=1e-13, atol=1e-12)
         np.testing.assert_allclose(v, dynamics(x, u, params, 5.0), rtol=1e-13, atol=1e-12)
 
 
