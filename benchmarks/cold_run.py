@@ -71,6 +71,7 @@ def _wrap(events: str, args: list[str]) -> int:
     log = open(events, "a", buffering=1)  # open for the whole run
 
     def event(kind: str, what: str = "") -> None:
+        what = what.replace("\n", " ").replace("\t", " ")  # one line of four fields, whatever the command
         log.write(f"{time.time():.4f}\t{threading.get_ident()}\t{kind}\t{what}\n")
 
     run_wrapper = local.run_wrapper
@@ -94,8 +95,9 @@ def _wrap(events: str, args: list[str]) -> int:
         try:
             return wait(self, *a, **k)
         finally:
-            cmd = self.args
-            event("wait<", " ".join(map(str, cmd)) if isinstance(cmd, list | tuple) else str(cmd))
+            if self.returncode is not None:  # the command ended (not a wait that timed out)
+                cmd = self.args
+                event("wait<", " ".join(map(str, cmd)) if isinstance(cmd, list | tuple) else str(cmd))
 
     subprocess.Popen.__init__, subprocess.Popen.wait = logged_popen, logged_wait
     sys.argv = ["snakemake", *args]
@@ -157,7 +159,8 @@ def summarise(processes: list[dict], events: list[tuple[float, str, str, str]]) 
     ``P``'s exit (``P``'s last ``atexit`` handler until ``wait<``), ``P``'s end in Snakemake
     (``wait<`` until ``job<``), Snakemake until ``J``'s command and ``J``'s spawn, when these
     events are in this order; a gap whose events are not (``J`` started by another job's end, say)
-    is counted as not split."""
+    is counted as not split. One job's end can open two gaps (a two-core job ending frees both slots);
+    its exit and end in Snakemake then count in both."""
     jobs: dict[str, dict] = {}
     for p in processes:
         m = _SCRIPT.search(p["argv"])

@@ -268,17 +268,19 @@ def render_cold_run(path: Path = COLD_RESULTS, top: int = 8) -> str:
         f"Commit {run['commit']}, `snakemake -c{run['cores']}` of {targets} on a fresh clone: "
         f"{run['wall_s']:g} s wall; CPU (user + system) {run['cpu_main_s']:g} s in the Snakemake process and "
         f"{run['cpu_children_s']:g} s in its children, of which the {run['jobs']} jobs' Python processes "
-        f"{run['cpu_jobs_s']:g} s. The first job reached `site` {run['first_job_after_s']:g} s after the "
-        f"wrapper did; jobs running: {running}. Per job ({run['jobs_traced']} traced), median: "
+        f"{run['cpu_jobs_s']:g} s until their last `atexit` handler. The first job reached `site` "
+        f"{run['first_job_after_s']:g} s after the wrapper did; jobs running: {running}. "
+        f"Per traced job ({run['jobs_traced']}), median: "
         + "; ".join(
             [
                 per_job("spawn_ms", "command to the job's `site`"),
                 per_job("exit_ms", "the job's last `atexit` handler to the shell seen to exit"),
                 per_job("shutdown_ms", "to Snakemake's end of the job"),
-                per_job("gap_ms", "the latest job end before a job's start to that start"),
             ]
         )
-        + f". The gaps, split where their events are in order ({run['gaps_not_split']} not): "
+        + f". Between jobs ({run['gap_ms']['n']} gaps), "
+        + per_job("gap_ms", "the latest job end before a job's start to that start")
+        + f"; split where their events are in order ({run['gaps_not_split']} not): "
         f"{parts['exit']:g} s the ending job's exit, {parts['end_in_snakemake']:g} s its end in Snakemake, "
         f"{parts['to_next_command']:g} s until the next job's command, {parts['spawn']:g} s its spawn.",
         "",

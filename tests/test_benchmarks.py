@@ -297,7 +297,7 @@ def test_cold_run_summary_of_synthetic_records():
         (101.2, "A", "popen", "uname -p"),
         (101.21, "A", "wait<", "uname -p"),
         (101.47, "B", "popen", f"python {b}"),
-        (103.05, "A", "wait<", f"set -euo pipefail;  python {a}"),
+        (103.02, "A", "wait<", f"set -euo pipefail;  python {a}"),
         (103.1, "A", "job<", ""),
         (103.25, "A", "popen", f"python {c}"),
         (104.02, "A", "wait<", f"python {c}"),
@@ -316,16 +316,35 @@ def test_cold_run_summary_of_synthetic_records():
         "threshold_run": {"jobs": 2, "cpu_s": 2.0, "wall_s": 2.7, "shutdown_ms_median": 75.0},
         "table1_parameters": {"jobs": 1, "cpu_s": 0.25, "wall_s": 0.5},
     }
-    # spawn 0.01, 0.03, 0.05; exit 0.05, 0.1, 0.02; shutdown 0.1, 0.3, 0.05 (a1, b2, c3)
+    # spawn 0.01, 0.03, 0.05; exit 0.02, 0.1, 0.02; shutdown 0.1, 0.3, 0.05 (a1, b2, c3)
     assert s["spawn_ms"] == {"n": 3, "median": 30.0, "p90": 50.0, "sum_s": 0.09}
-    assert s["exit_ms"] == {"n": 3, "median": 50.0, "p90": 100.0, "sum_s": 0.17}
+    assert s["exit_ms"] == {"n": 3, "median": 20.0, "p90": 100.0, "sum_s": 0.14}
     assert s["shutdown_ms"] == {"n": 3, "median": 100.0, "p90": 300.0, "sum_s": 0.45}
     # c3 starts 0.3 s after a1's end, d4 1.0 s after b2's: only the first is split (d4 has no command)
     assert s["gap_ms"] == {"n": 2, "median": 650.0, "p90": 1000.0, "sum_s": 1.3}
-    assert s["gap_parts_s"] == {"exit": 0.05, "end_in_snakemake": 0.05, "to_next_command": 0.15, "spawn": 0.05}
+    assert s["gap_parts_s"] == {"exit": 0.02, "end_in_snakemake": 0.08, "to_next_command": 0.15, "spawn": 0.05}
     assert s["gaps_not_split"] == 1
     # 0 jobs: 100-101, 105-106, 106.5-119.5; 1: 101-101.5, 103-103.3, 104-105, 106-106.5; 2: the rest
     assert s["seconds_with_jobs_running"] == {"0": 15.0, "1": 2.3, "2": 2.2}
+
+
+def test_cold_run_leaves_a_gap_unsplit_when_the_next_command_came_first():
+    """Eleven jobs one after another on one thread, then a twelfth on another thread whose command
+    started before the eleventh job ended: its gap is counted, not split. And the p90 of ten values is
+    the nearest rank, the 9th."""
+    cold = load_file("benchmarks/cold_run.py")
+    processes, events = [], []
+    for i in range(12):
+        name = f"/t/.snakemake/scripts/tmp{i:02d}.threshold_run.py"
+        start = 10.0 * i + 1.0 if i < 11 else 102.005
+        thread, popen = ("A", start - 0.01) if i < 11 else ("B", 101.99)
+        processes.append({"pid": i, "cpu_s": 1.0, "start": start, "end": start + 1.0, "argv": name})
+        events += [(popen, thread, "popen", f"python {name}"), (start + 1.01, thread, "wait<", f"python {name}")]
+        events.append((start + 1.02, thread, "job<", ""))
+    s = cold.summarise(processes, sorted(events))
+    assert s["gap_ms"]["n"] == 11 and s["gaps_not_split"] == 1
+    assert s["gap_parts_s"]["spawn"] == pytest.approx(10 * 0.01)  # the ten split gaps only
+    assert cold._stats([i / 1000 for i in range(1, 11)])["p90"] == 9.0
 
 
 def test_cold_run_refuses_two_processes_of_one_script():
