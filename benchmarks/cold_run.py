@@ -42,8 +42,6 @@ import time
 from collections import defaultdict
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[1]
-
 SITECUSTOMIZE = """\
 import atexit, os, sys, time
 _t0 = time.time()
@@ -86,9 +84,11 @@ def _wrap(events: str, args: list[str]) -> int:
     local.run_wrapper = logged
     popen, wait = subprocess.Popen.__init__, subprocess.Popen.wait
 
+    def command(cmd) -> str:
+        return " ".join(map(str, cmd)) if isinstance(cmd, list | tuple) else str(cmd)
+
     def logged_popen(self, *a, **k):
-        cmd = a[0] if a else k.get("args", "")
-        event("popen", " ".join(map(str, cmd)) if isinstance(cmd, list | tuple) else str(cmd))
+        event("popen", command(a[0] if a else k.get("args", "")))
         popen(self, *a, **k)
 
     def logged_wait(self, *a, **k):
@@ -96,8 +96,7 @@ def _wrap(events: str, args: list[str]) -> int:
             return wait(self, *a, **k)
         finally:
             if self.returncode is not None:  # the command ended (not a wait that timed out)
-                cmd = self.args
-                event("wait<", " ".join(map(str, cmd)) if isinstance(cmd, list | tuple) else str(cmd))
+                event("wait<", command(self.args))
 
     subprocess.Popen.__init__, subprocess.Popen.wait = logged_popen, logged_wait
     sys.argv = ["snakemake", *args]
@@ -246,16 +245,13 @@ def main(argv=None) -> int:
     ap.add_argument("--output", type=Path, help="also write the JSON lines to this file")
     a = ap.parse_args(argv)
     sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from job_imports import clone  # the same clone of a commit as the imports benchmark
     from nmpc_speed import _run_info  # the same run line as the NMPC benchmarks
 
     info = _run_info(argv, "cold_run.py")
     with tempfile.TemporaryDirectory() as tmp:
         tree, hook = Path(tmp) / "tree", Path(tmp) / "hook"
-        subprocess.run(["git", "clone", "-q", str(REPO), str(tree)], check=True)
-        subprocess.run(["git", "-C", str(tree), "checkout", "-q", a.commit], check=True)
-        sha = subprocess.run(
-            ["git", "-C", str(tree), "rev-parse", "--short", "HEAD"], capture_output=True, text=True, check=True
-        )
+        sha = clone(a.commit, tree)
         hook.mkdir()
         processes, events = Path(tmp) / "processes.tsv", Path(tmp) / "events.tsv"
         (hook / "sitecustomize.py").write_text(SITECUSTOMIZE.format(path=str(processes)))
@@ -265,7 +261,7 @@ def main(argv=None) -> int:
         run = subprocess.run(cmd, cwd=tree, env=env, capture_output=True, text=True)
         if run.returncode != 0:
             raise SystemExit(f"snakemake failed in {tree} (exit {run.returncode}):\n{run.stderr[-3000:]}")
-        result = {"commit": sha.stdout.strip(), "cores": a.cores, "targets": a.targets} | summarise(
+        result = {"commit": sha, "cores": a.cores, "targets": a.targets} | summarise(
             read_processes(processes), read_events(events)
         )
     text = json.dumps(info) + "\n" + json.dumps(result) + "\n"

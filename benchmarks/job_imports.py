@@ -51,11 +51,19 @@ def parse_importtime(stderr: str) -> dict:
     return {"modules": modules, "total_us": total, "packages": packages}
 
 
-def job_script(commit: str, workdir: Path) -> tuple[Path, Path]:
-    """Clone ``commit`` into ``workdir``, build the threshold job there, return (tree, its script)."""
-    tree = workdir / commit.replace("/", "_")
+def clone(commit: str, tree: Path) -> str:
+    """Clone this repository into ``tree`` and check out ``commit``; its abbreviated hash."""
     subprocess.run(["git", "clone", "-q", str(REPO), str(tree)], check=True)
     subprocess.run(["git", "-C", str(tree), "checkout", "-q", commit], check=True)
+    run = ["git", "-C", str(tree), "rev-parse", "--short", "HEAD"]
+    return subprocess.run(run, capture_output=True, text=True, check=True).stdout.strip()
+
+
+def job_script(commit: str, workdir: Path) -> tuple[Path, Path, str]:
+    """Clone ``commit`` into ``workdir``, build the threshold job there; (tree, its script, the
+    commit's abbreviated hash)."""
+    tree = workdir / commit.replace("/", "_")
+    sha = clone(commit, tree)
     env = dict(os.environ, PYTHONPATH=str(tree / "src"))
     snakemake = str(Path(sys.executable).with_name("snakemake"))
     subprocess.run(
@@ -67,7 +75,7 @@ def job_script(commit: str, workdir: Path) -> tuple[Path, Path]:
         stderr=subprocess.DEVNULL,
     )
     (script,) = glob.glob(str(tree / ".snakemake" / "scripts" / "*.threshold_run.py"))
-    return tree, Path(script)
+    return tree, Path(script), sha
 
 
 def measure(tree: Path, script: Path) -> dict:
@@ -105,24 +113,18 @@ def main(argv=None) -> int:
     from nmpc_speed import _run_info  # the same run line as the NMPC benchmarks
 
     lines = [_run_info(argv if argv is not None else sys.argv[1:], "job_imports.py")]
-    shas = {c: _short(c) for c in a.commits}
     with tempfile.TemporaryDirectory() as tmp:
         jobs = {c: job_script(c, Path(tmp)) for c in a.commits}
         runs: dict[str, list[dict]] = {c: [] for c in a.commits}
         for r in range(a.repeats):
             for c in a.commits if r % 2 == 0 else a.commits[::-1]:
-                runs[c].append(measure(*jobs[c]))
-    lines += [summary(c, runs[c], sha=shas[c]) for c in a.commits]
+                runs[c].append(measure(*jobs[c][:2]))
+    lines += [summary(c, runs[c], sha=jobs[c][2]) for c in a.commits]
     text = "".join(json.dumps(line) + "\n" for line in lines)
     print(text, end="")
     if a.output:
         a.output.write_text(text)
     return 0
-
-
-def _short(commit: str) -> str:
-    run = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", commit], capture_output=True, text=True)
-    return run.stdout.strip() if run.returncode == 0 else commit
 
 
 if __name__ == "__main__":

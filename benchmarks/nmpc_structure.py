@@ -375,7 +375,8 @@ def _convexified_row(name: str, strategy: str, theta0: float, P, u_max, dt, x0, 
         try:
             pr.solver.stats()
         except RuntimeError as exc:
-            errors[_last_line(exc, 200)] = errors.get(_last_line(exc, 200), 0) + 1
+            line = _last_line(exc, 200)
+            errors[line] = errors.get(line, 0) + 1
         return out
 
     pr.call = counted

@@ -214,19 +214,26 @@ def render_structure(path: Path = STRUCTURE_RESULTS) -> str:
     return "\n".join(out) + "\n"
 
 
-def render_imports(path: Path = IMPORTS_RESULTS) -> str:
-    """The table of ``benchmarks/job_imports.py``'s run: per commit the modules a threshold job
-    imported, the median and range of its summed import time and its largest packages."""
+def _run_and_rows(path: Path, keys: set[str], script: str, what: str) -> tuple[dict, list[dict]]:
+    """(run information, the lines with every key of ``keys``) of ``script``'s JSON-lines file, naming
+    the file and line of any other line, and the file if either is missing (``what``: the rows)."""
     info, rows = None, []
     for n, obj in _objects(path):
         if obj.get("run"):
             info = obj
-        elif {"sha", "modules", "import_ms_median"} <= set(obj):
+        elif keys <= set(obj):
             rows.append(obj)
         else:
-            raise SystemExit(f"{path}:{n}: not a line of job_imports.py")
+            raise SystemExit(f"{path}:{n}: not a line of {script}")
     if info is None or not rows:
-        raise SystemExit(f"{path}: no run information or no commit rows")
+        raise SystemExit(f"{path}: no run information or no {what}")
+    return info, rows
+
+
+def render_imports(path: Path = IMPORTS_RESULTS) -> str:
+    """The table of ``benchmarks/job_imports.py``'s run: per commit the modules a threshold job
+    imported, the median and range of its summed import time and its largest packages."""
+    info, rows = _run_and_rows(path, {"sha", "modules", "import_ms_median"}, "job_imports.py", "commit rows")
     out = [
         _run_line(info, path),
         "",
@@ -244,16 +251,8 @@ def render_imports(path: Path = IMPORTS_RESULTS) -> str:
 def render_cold_run(path: Path = COLD_RESULTS, top: int = 8) -> str:
     """``benchmarks/cold_run.py``'s run: its totals, the per-job times around the jobs and the parts of
     the gaps between them, and the ``top`` job scripts by CPU (the others summed in one row)."""
-    info, run = None, None
-    for n, obj in _objects(path):
-        if obj.get("run"):
-            info = obj
-        elif {"commit", "wall_s", "scripts", "gap_ms", "gap_parts_s"} <= set(obj):
-            run = obj
-        else:
-            raise SystemExit(f"{path}:{n}: not a line of cold_run.py")
-    if info is None or run is None:
-        raise SystemExit(f"{path}: no run information or no run")
+    info, runs = _run_and_rows(path, {"commit", "wall_s", "scripts", "gap_ms", "gap_parts_s"}, "cold_run.py", "run")
+    run = runs[-1]
     running = ", ".join(f"{k} for {v:g} s" for k, v in run["seconds_with_jobs_running"].items())
     targets = " ".join(f"`{t}`" for t in run["targets"]) or "the default target"
 
