@@ -34,6 +34,7 @@ import json
 import math
 import os
 import re
+import shutil
 import statistics
 import subprocess
 import sys
@@ -243,6 +244,7 @@ def main(argv=None) -> int:
     ap.add_argument("--commit", default="HEAD", help="the revision to clone and run (default HEAD)")
     ap.add_argument("--cores", type=int, default=2)
     ap.add_argument("--output", type=Path, help="also write the JSON lines to this file")
+    ap.add_argument("--keep", type=Path, help="copy the run's raw logs (processes.tsv, events.tsv) into this directory")
     a = ap.parse_args(argv)
     sys.path.insert(0, str(Path(__file__).resolve().parent))
     from job_imports import clone  # the same clone of a commit as the imports benchmark
@@ -261,6 +263,10 @@ def main(argv=None) -> int:
         run = subprocess.run(cmd, cwd=tree, env=env, capture_output=True, text=True)
         if run.returncode != 0:
             raise SystemExit(f"snakemake failed in {tree} (exit {run.returncode}):\n{run.stderr[-3000:]}")
+        if a.keep:
+            a.keep.mkdir(parents=True, exist_ok=True)
+            for raw in (processes, events):
+                shutil.copy(raw, a.keep / raw.name)
         result = {"commit": sha, "cores": a.cores, "targets": a.targets} | summarise(
             read_processes(processes), read_events(events)
         )

@@ -67,7 +67,11 @@ def test_ill_posed_problems_get_scipys_answer_as_before(params, monkeypatch):
     for args in cases:
         np.testing.assert_array_equal(care(*args), solve_continuous_are(*args))
     K = lqr_gain(params, LQRSettings(Q=(0.0, 200.0, 20.0, 50.0)))
-    assert K[0, 0] == 0.0 and np.sort(np.linalg.eigvals(A - B @ K).real)[-1] == pytest.approx(0.0, abs=1e-9)
+    # the unregulated position gets no gain, to rounding: SciPy's result depends on the CPU's
+    # OpenBLAS kernels (DYNAMIC_ARCH; exactly 0.0 on the machines before 2026-12-21, -6.0e-18 on
+    # that day's, against |K| up to 114)
+    assert abs(K[0, 0]) <= 1e-15 * np.abs(K).max()
+    assert np.sort(np.linalg.eigvals(A - B @ K).real)[-1] == pytest.approx(0.0, abs=1e-9)
     with pytest.raises(ValueError, match="symmetric"):
         care(A, B, np.diag([1.0, 200.0, 20.0, 50.0]) + np.triu(np.ones((4, 4)), 1), [[1.0]])
 

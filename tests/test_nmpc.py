@@ -436,7 +436,7 @@ def test_statistics_summarise_the_steps_solve_times():
 def test_solver_and_expand_choose_the_casadi_plugin_and_graph(solver, plugin, expand):
     c = NMPCController(P, UMAX, DT, replace(FAST, horizon=4, solver=solver, expand=expand))
     assert c.problem.solver.class_name() == plugin
-    graph = c.problem.solver.get_function("nlp_grad").class_name()
+    graph = c.problem.solver.get_function("nlp_hess_l").class_name()
     assert graph == ("SXFunction" if expand else "MXFunction")
 
 

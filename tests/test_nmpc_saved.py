@@ -54,7 +54,7 @@ def test_a_saved_uncompiled_solver_runs_the_built_ones_closed_loop_to_the_bit(tm
     solver_files.use_solver_files([path])
     c = NMPCController(P, 80.0, 0.02, S)
     assert c.problem.source == "uncompiled file s.casadi"
-    assert c.problem.solver.get_function("nlp_grad").class_name() == "SXFunction"
+    assert c.problem.solver.get_function("nlp_hess_l").class_name() == "SXFunction"
     assert c.statistics()["solver_source"] == "uncompiled file s.casadi"
     np.testing.assert_array_equal(_closed_loop(c), built)
     # another mass, bound and sample time: the same file; another horizon: a build of its own
@@ -80,7 +80,7 @@ def test_a_saved_compiled_solver_runs_the_built_ones_closed_loop(tmp_path, fresh
     c = NMPCController(P, 80.0, 0.02, S)
     assert c.problem.source == "compiled file s.casadi"
     # the NLP's functions are the embedded binary (External), not CasADi's virtual machine (SXFunction)
-    assert {c.problem.solver.get_function(n).class_name() for n in ("nlp_grad", "nlp_jac_fg", "nlp_hess_l")} == {
+    assert {c.problem.solver.get_function(n).class_name() for n in ("nlp_fg", "nlp_jac_fg", "nlp_hess_l")} == {
         "External"
     }
     np.testing.assert_allclose(_closed_loop(c), built, rtol=0, atol=1e-9)
@@ -95,7 +95,7 @@ def test_a_jit_solver_without_a_compiler_is_saved_as_the_plain_solver(tmp_path, 
     solver_files.use_solver_files([tmp_path / "s.casadi"])
     c = NMPCController(P, 80.0, 0.02, replace(S, jit=True))
     assert c.problem.source == "uncompiled file s.casadi"
-    assert c.problem.solver.get_function("nlp_grad").class_name() == "SXFunction"
+    assert c.problem.solver.get_function("nlp_hess_l").class_name() == "SXFunction"
 
 
 def test_a_file_that_is_not_a_solver_of_its_structure_is_an_error_naming_it(tmp_path, fresh):
@@ -273,3 +273,15 @@ def test_the_nmpc_solver_rule_can_read_back_the_structure_it_is_given():
         fixed = nmpc.structure_settings(s)
         back = as_settings({"nmpc": settings_to_mapping(fixed)}).nmpc
         assert back == fixed and structure_key(back, ModelOptions()) == structure_key(s, ModelOptions())
+
+
+def test_the_sqp_solver_builds_no_lagrangian_gradient_and_plans_as_with_it(fresh):
+    """lam_p is never read, so sqpmethod runs without 'nlp_grad' (calc_lam_p off): the saved file is
+    smaller and loads faster, and the closed loop is CasADi's default one to the bit."""
+    c = NMPCController(P, 80.0, 0.02, S)
+    names = set(c.problem.solver.get_function())
+    assert "nlp_grad" not in names and {"nlp_fg", "nlp_jac_fg", "nlp_hess_l"} <= names
+    casadi_default = replace(S, solver_options={"calc_lam_p": True, "no_nlp_grad": False})
+    d = NMPCController(P, 80.0, 0.02, casadi_default)
+    assert "nlp_grad" in set(d.problem.solver.get_function())
+    np.testing.assert_array_equal(_closed_loop(c, deg=40.0), _closed_loop(d, deg=40.0))

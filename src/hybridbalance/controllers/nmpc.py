@@ -267,6 +267,13 @@ class _Transcription:
                     "tol_du": s.tol,
                     "error_on_fail": False,
                     "hessian_approximation": "exact",
+                    # No parameter multipliers: the controller never reads lam_p, and without it
+                    # CasADi builds no 'nlp_grad' (the Lagrangian's gradient, 23,540 of the
+                    # 98,411 SX instructions of the default NLP's functions), so a saved solver's
+                    # file is 6.7 MB instead of 8.5 and loads in about two thirds of the time
+                    # (benchmarks/nmpc_speed.py). x, lam_x and lam_g are the same to the bit.
+                    "calc_lam_p": False,
+                    "no_nlp_grad": True,
                 }
             )
             qo: dict[str, Any] = {"error_on_fail": False}
