@@ -24,6 +24,12 @@ returned), ``gap_ms`` (the latest end of a job before a job's start until that s
 parts (``gap_parts_s``, :func:`summarise`). A job script is named by the script file Snakemake runs
 (``initial_angle_run`` serves two rules). The hooks cost the jobs the ``atexit`` call and one line of
 a file each.
+
+The machine this runs on is shared: the same code has taken 93 and 205 s within twenty minutes. So the
+result also holds the host's steal time during the run (``steal_s``: summed over the CPUs,
+``/proc/stat``; time the hypervisor ran something else while this machine's CPUs had work) and a fixed
+pure-Python loop's CPU time just before and after the run (``probe_ms``: the best of 3 each), which
+tell how fast the machine was.
 """
 
 from __future__ import annotations
@@ -134,6 +140,29 @@ def read_events(path: Path) -> list[tuple[float, str, str, str]]:
         except ValueError as exc:
             raise SystemExit(f"{path}:{n}: not an event line ({exc}): {line[:120]!r}") from None
     return out
+
+
+def steal_s() -> float | None:
+    """The host's steal time so far, summed over this machine's CPUs (``/proc/stat``); None where
+    the kernel does not report it."""
+    try:
+        with open("/proc/stat") as fh:
+            fields = fh.readline().split()
+        return int(fields[8]) / os.sysconf("SC_CLK_TCK")
+    except (OSError, IndexError, ValueError):
+        return None
+
+
+def probe_ms(repeats: int = 3) -> float:
+    """CPU time of a fixed pure-Python loop (one million additions), the best of ``repeats``."""
+    best = math.inf
+    for _ in range(repeats):
+        t0 = time.process_time()
+        total = 0
+        for i in range(1_000_000):
+            total += i
+        best = min(best, time.process_time() - t0)
+    return round(best * 1e3, 1)
 
 
 def _stats(values_s: list[float]) -> dict:
@@ -260,7 +289,9 @@ def main(argv=None) -> int:
         path = [str(tree / "src"), str(hook), *filter(None, [os.environ.get("PYTHONPATH")])]
         env = dict(os.environ, PYTHONPATH=os.pathsep.join(path))
         cmd = [sys.executable, str(Path(__file__).resolve()), "--wrap", str(events), f"-c{a.cores}", *a.targets]
+        probe_before, steal_before = probe_ms(), steal_s()
         run = subprocess.run(cmd, cwd=tree, env=env, capture_output=True, text=True)
+        steal_after, probe_after = steal_s(), probe_ms()
         if run.returncode != 0:
             raise SystemExit(f"snakemake failed in {tree} (exit {run.returncode}):\n{run.stderr[-3000:]}")
         if a.keep:
@@ -270,6 +301,8 @@ def main(argv=None) -> int:
         result = {"commit": sha, "cores": a.cores, "targets": a.targets} | summarise(
             read_processes(processes), read_events(events)
         )
+        stolen = None if steal_before is None or steal_after is None else round(steal_after - steal_before, 1)
+        result |= {"steal_s": stolen, "probe_ms": [probe_before, probe_after]}
     text = json.dumps(info) + "\n" + json.dumps(result) + "\n"
     print(text, end="")
     if a.output:

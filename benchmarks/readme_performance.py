@@ -248,6 +248,18 @@ def render_imports(path: Path = IMPORTS_RESULTS) -> str:
     return "\n".join(out) + "\n"
 
 
+def _machine(run: dict) -> str:
+    """How fast the shared machine was during a cold run (runs before these fields had none)."""
+    if "probe_ms" not in run:
+        return ""
+    before, after = run["probe_ms"]
+    steal = "not reported" if run["steal_s"] is None else f"{run['steal_s']:g} s"
+    return (
+        f" The host's steal time during the run (summed over the CPUs): {steal}; a fixed loop of one million"
+        f" additions took {before:g} ms of CPU before the run and {after:g} ms after it."
+    )
+
+
 def render_cold_run(path: Path = COLD_RESULTS, top: int = 8) -> str:
     """``benchmarks/cold_run.py``'s run: its totals, the per-job times around the jobs and the parts of
     the gaps between them, and the ``top`` job scripts by CPU (the others summed in one row)."""
@@ -281,7 +293,7 @@ def render_cold_run(path: Path = COLD_RESULTS, top: int = 8) -> str:
         + per_job("gap_ms", "the latest job end before a job's start to that start")
         + f"; split where their events are in order ({run['gaps_not_split']} not): "
         f"{parts['exit']:g} s the ending job's exit, {parts['end_in_snakemake']:g} s its end in Snakemake, "
-        f"{parts['to_next_command']:g} s until the next job's command, {parts['spawn']:g} s its spawn.",
+        f"{parts['to_next_command']:g} s until the next job's command, {parts['spawn']:g} s its spawn." + _machine(run),
         "",
         "| job script | jobs | CPU s | wall s | shutdown ms (median) |",
         "| --- | --- | --- | --- | --- |",

@@ -409,3 +409,30 @@ def test_the_cold_run_table_sums_the_scripts_below_the_top(tmp_path):
     run["targets"] = ["all", "forensics"]
     path.write_text(json.dumps(info) + "\n" + json.dumps(run) + "\n")
     assert "`snakemake -c2` of `all` `forensics` on" in rp.render_cold_run(path).splitlines()[2]
+    assert "steal" not in out[2]  # a run from before the machine's speed was recorded
+    run |= {"targets": [], "steal_s": 3.5, "probe_ms": [40.5, 81.0]}
+    path.write_text(json.dumps(info) + "\n" + json.dumps(run) + "\n")
+    assert (
+        out[2]
+        + (
+            " The host's steal time during the run (summed over the CPUs): 3.5 s; a fixed loop of one million"
+            " additions took 40.5 ms of CPU before the run and 81 ms after it."
+        )
+        == rp.render_cold_run(path).splitlines()[2]
+    )
+    run["steal_s"] = None
+    path.write_text(json.dumps(info) + "\n" + json.dumps(run) + "\n")
+    assert "(summed over the CPUs): not reported;" in rp.render_cold_run(path).splitlines()[2]
+
+
+def test_cold_run_reads_the_hosts_steal_time_and_times_a_fixed_loop(monkeypatch, tmp_path):
+    cold = load_file("benchmarks/cold_run.py")
+    assert cold.probe_ms(repeats=1) > 0
+    stat = tmp_path / "stat"
+    stat.write_text("cpu  70525 0 7166 124660 200 0 67 4760 0 0\ncpu0 1 2 3 4 5 6 7 8 9 10\n")
+    real_open = open
+    monkeypatch.setattr("builtins.open", lambda f, *a, **k: real_open(stat if f == "/proc/stat" else f, *a, **k))
+    monkeypatch.setattr(cold.os, "sysconf", lambda name: 100)
+    assert cold.steal_s() == 47.6
+    stat.write_text("cpu  1 2 3\n")  # a kernel without the steal column
+    assert cold.steal_s() is None
