@@ -275,13 +275,23 @@ def test_the_nmpc_solver_rule_can_read_back_the_structure_it_is_given():
         assert back == fixed and structure_key(back, ModelOptions()) == structure_key(s, ModelOptions())
 
 
-def test_the_sqp_solver_builds_no_lagrangian_gradient_and_plans_as_with_it(fresh):
+@pytest.mark.parametrize("solver", ["sqpmethod", "rti"])
+def test_the_sqp_solver_builds_no_lagrangian_gradient_and_plans_as_with_it(fresh, solver):
     """lam_p is never read, so sqpmethod runs without 'nlp_grad' (calc_lam_p off): the saved file is
     smaller and loads faster, and the closed loop is CasADi's default one to the bit."""
-    c = NMPCController(P, 80.0, 0.02, S)
+    s = replace(S, solver=solver)
+    c = NMPCController(P, 80.0, 0.02, s)
     names = set(c.problem.solver.get_function())
-    assert "nlp_grad" not in names and {"nlp_fg", "nlp_jac_fg", "nlp_hess_l"} <= names
-    casadi_default = replace(S, solver_options={"calc_lam_p": True, "no_nlp_grad": False})
+    assert "nlp_grad" not in names and {"nlp_jac_fg", "nlp_hess_l"} <= names
+    casadi_default = replace(s, solver_options={"calc_lam_p": True, "no_nlp_grad": False})
     d = NMPCController(P, 80.0, 0.02, casadi_default)
     assert "nlp_grad" in set(d.problem.solver.get_function())
     np.testing.assert_array_equal(_closed_loop(c, deg=40.0), _closed_loop(d, deg=40.0))
+
+
+@pytest.mark.parametrize("option", ["calc_lam_p", "calc_lam_x", "calc_f", "calc_g", "calc_multipliers"])
+def test_solver_options_that_need_the_lagrangian_gradient_get_it(fresh, option):
+    """A user's nmpc.solver_options asking Nlpsol for what it computes with 'nlp_grad' build it
+    (CasADi refuses no_nlp_grad together with any of them)."""
+    c = NMPCController(P, 80.0, 0.02, replace(S, solver_options={option: True}))
+    assert "nlp_grad" in set(c.problem.solver.get_function())

@@ -269,9 +269,10 @@ class _Transcription:
                     "hessian_approximation": "exact",
                     # No parameter multipliers: the controller never reads lam_p, and without it
                     # CasADi builds no 'nlp_grad' (the Lagrangian's gradient, 23,540 of the
-                    # 98,411 SX instructions of the default NLP's functions), so a saved solver's
-                    # file is 6.7 MB instead of 8.5 and loads in about two thirds of the time
-                    # (benchmarks/nmpc_speed.py). x, lam_x and lam_g are the same to the bit.
+                    # 98,411 SX instructions of the default NLP's functions), which it called after
+                    # every solve (uncounted in stats()): the saved file is 6.7 MB instead of 8.5
+                    # and its deserialisation 685 M instead of 859 M instructions (callgrind).
+                    # x, lam_x and lam_g are the same to the bit (tests/test_nmpc_saved.py).
                     "calc_lam_p": False,
                     "no_nlp_grad": True,
                 }
@@ -289,7 +290,15 @@ class _Transcription:
                 # Diehl et al. (2005); measured: same closed loop, ~10 % less time per sample
                 opts.update({"min_iter": 1, "max_iter_ls": 0})
         opts = _merge(opts, dict(s.solver_options))
+        if "no_nlp_grad" in opts and "no_nlp_grad" not in s.solver_options:
+            # a user's solver_options asking Nlpsol for what needs 'nlp_grad' get it (CasADi
+            # refuses no_nlp_grad with any of these)
+            opts["no_nlp_grad"] = not any(opts.get(k) for k in NLP_GRAD_OPTIONS)
         return plugin, opts
+
+
+NLP_GRAD_OPTIONS = ("calc_lam_p", "calc_lam_x", "calc_f", "calc_g", "calc_multipliers")
+"""Nlpsol options that need its 'nlp_grad' function (CasADi 3.8's Nlpsol::init)."""
 
 
 def _merge(a: dict, b: Mapping) -> dict:
