@@ -67,9 +67,9 @@ def test_ill_posed_problems_get_scipys_answer_as_before(params, monkeypatch):
     for args in cases:
         np.testing.assert_array_equal(care(*args), solve_continuous_are(*args))
     K = lqr_gain(params, LQRSettings(Q=(0.0, 200.0, 20.0, 50.0)))
-    # the unregulated position gets no gain, to rounding: SciPy's result depends on the CPU's
-    # OpenBLAS kernels (DYNAMIC_ARCH; exactly 0.0 on the machines before 2026-12-21, -6.0e-18 on
-    # that day's, against |K| up to 114)
+    # the unregulated position gets no gain, to rounding: exactly 0.0 on the machines before
+    # 2026-12-21, -6.0e-18 on that day's (max|K| = 114), presumably because OpenBLAS picks its
+    # kernels by CPU (DYNAMIC_ARCH; not measured)
     assert abs(K[0, 0]) <= 1e-15 * np.abs(K).max()
     assert np.sort(np.linalg.eigvals(A - B @ K).real)[-1] == pytest.approx(0.0, abs=1e-9)
     with pytest.raises(ValueError, match="symmetric"):

@@ -278,7 +278,8 @@ def test_the_nmpc_solver_rule_can_read_back_the_structure_it_is_given():
 @pytest.mark.parametrize("solver", ["sqpmethod", "rti"])
 def test_the_sqp_solver_builds_no_lagrangian_gradient_and_plans_as_with_it(fresh, solver):
     """lam_p is never read, so sqpmethod runs without 'nlp_grad' (calc_lam_p off): the saved file is
-    smaller and loads faster, and the closed loop is CasADi's default one to the bit."""
+    smaller (fewer instructions to deserialise), and the closed loop is CasADi's default one to the
+    bit (the multipliers checked through the warm start they seed)."""
     s = replace(S, solver=solver)
     c = NMPCController(P, 80.0, 0.02, s)
     names = set(c.problem.solver.get_function())

@@ -272,7 +272,7 @@ class _Transcription:
                     # 98,411 SX instructions of the default NLP's functions), which it called after
                     # every solve (uncounted in stats()): the saved file is 6.7 MB instead of 8.5
                     # and its deserialisation 685 M instead of 859 M instructions (callgrind).
-                    # x, lam_x and lam_g are the same to the bit (tests/test_nmpc_saved.py).
+                    # The closed loops are the same to the bit (tests/test_nmpc_saved.py).
                     "calc_lam_p": False,
                     "no_nlp_grad": True,
                 }
