@@ -93,6 +93,9 @@ def _env(cwd: Path, record_imports: Path | None = None) -> dict:
         os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else ""
     )
     env["PATH"] = str(BIN) + os.pathsep + env.get("PATH", "")
+    # No job writes bytecode, on every machine as on the project's (which sets this), so the only
+    # bytecode in the copy's src is the workflow's own compile (common.smk, onstart): tested.
+    env["PYTHONDONTWRITEBYTECODE"] = "1"
     if record_imports is not None:
         # tests/import_record/sitecustomize.py: each script job writes what it imported there.
         env["PYTHONPATH"] = str(_IMPORT_RECORDER) + os.pathsep + env["PYTHONPATH"]

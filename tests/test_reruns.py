@@ -24,6 +24,7 @@ check asserts that and then leaves it out of the comparison.
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import re
 from pathlib import Path
@@ -452,6 +453,26 @@ def test_every_job_imported_only_its_declared_code_inputs(work):
         missing = set(r["imported"]) - set(r["code"])
         assert not missing, f"{r['rule']} {r['wildcards']} imported modules it does not declare: {sorted(missing)}"
         assert all(f.startswith("src/hybridbalance/") for f in r["imported"]), r["imported"]
+
+
+def test_every_module_a_job_imported_had_its_bytecode_written_before_it(work):
+    # The pipeline tests run with PYTHONDONTWRITEBYTECODE=1 (pipeline_helpers._env), so no job writes
+    # bytecode: what the copy's src holds is the workflow's compile before the first job (common.smk,
+    # onstart), and every module a job imported must have it, up to date with its source.
+    imported = sorted({f for r in import_records(work) for f in r["imported"]})
+    assert imported
+    for rel in imported:
+        source = work / rel
+        pyc = Path(importlib.util.cache_from_source(str(source)))
+        assert pyc.exists(), f"{rel}: no bytecode"
+        header = pyc.read_bytes()[:16]
+        if int.from_bytes(header[4:8], "little") == 0:  # timestamp-based (hash-based under SOURCE_DATE_EPOCH)
+            st = source.stat()
+            assert header[8:16] == (int(st.st_mtime) & 0xFFFFFFFF).to_bytes(4, "little") + (
+                st.st_size & 0xFFFFFFFF
+            ).to_bytes(4, "little"), f"{rel}: bytecode older than its source"
+        else:
+            assert header[8:16] == importlib.util.source_hash(source.read_bytes()), f"{rel}: bytecode of another source"
 
 
 def test_no_script_job_imported_snakemake(work):

@@ -36,6 +36,24 @@ if not script_preamble.apply():
         file=sys.stderr,
     )
 
+
+# Every job imports the package. Where PYTHONDONTWRITEBYTECODE is set (this project's machine, many
+# container images) no job writes the bytecode of what it imports, so each job compiled the package's
+# modules from source again: 176 M of a threshold job's 2,725 M instructions (callgrind, 2026-12-21).
+# Compiled once here before the first job (only modules newer than their bytecode: 0.3 s on a fresh
+# clone, 0.02 s after), the jobs read it. Nothing is written where the package cannot be written to.
+def compile_package_bytecode():
+    import compileall
+
+    import hybridbalance
+
+    compileall.compile_dir(os.path.dirname(hybridbalance.__file__), quiet=2)
+
+
+onstart:
+    compile_package_bytecode()
+
+
 # JSON Schema lets NaN through every bound (comparisons with NaN are false): reject non-finite
 # numbers anywhere in the config first, naming the key.
 reject_non_finite(config, "config")
