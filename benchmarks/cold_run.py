@@ -26,8 +26,8 @@ parts (``gap_parts_s``, :func:`summarise`). A job script is named by the script 
 a file each.
 
 The machine this runs on is shared: the same commit's jobs used 146 and 274 CPU-s in two cold runs
-twenty minutes apart (93 and 205 s wall; the second with ``--scheduler greedy``, which changes the
-jobs' order, not their work). So the
+started nine minutes apart (93 and 205 s wall; the second with ``--scheduler greedy``, which changes
+the jobs' order and presumably not their work). So the
 result also holds the host's steal time during the run (``steal_s``: summed over the CPUs,
 ``/proc/stat``; time the hypervisor ran something else while this machine's CPUs had work) and a fixed
 pure-Python loop's CPU time just before and after the run (``probe_ms``: the best of 3 each), which

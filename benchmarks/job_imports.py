@@ -14,6 +14,11 @@ modules imported, the median and range of the summed import time (ms; the sum of
 time, so nothing is counted twice) and the median per top-level package. The three default commits:
 before the start-up work of the speed issue, before the script preamble patch, and now. The README's
 table is ``benchmarks/readme_performance.py``'s rendering of ``benchmarks/results/job_imports.jsonl``.
+
+From 7c1a3dd on, the workflow compiles the package's bytecode before its first job (common.smk,
+``onstart``), so a clone of such a commit has it when the job runs and an older one has not (where
+``PYTHONDONTWRITEBYTECODE`` is set, as on this project's machine): each commit is measured as its own
+pipeline runs the job, and the difference between the two includes compiling the package's modules.
 """
 
 from __future__ import annotations

@@ -456,23 +456,28 @@ def test_every_job_imported_only_its_declared_code_inputs(work):
 
 
 def test_every_module_a_job_imported_had_its_bytecode_written_before_it(work):
-    # The pipeline tests run with PYTHONDONTWRITEBYTECODE=1 (pipeline_helpers._env), so no job writes
-    # bytecode: what the copy's src holds is the workflow's compile before the first job (common.smk,
-    # onstart), and every module a job imported must have it, up to date with its source.
-    imported = sorted({f for r in import_records(work) for f in r["imported"]})
-    assert imported
-    for rel in imported:
-        source = work / rel
-        pyc = Path(importlib.util.cache_from_source(str(source)))
-        assert pyc.exists(), f"{rel}: no bytecode"
-        header = pyc.read_bytes()[:16]
-        if int.from_bytes(header[4:8], "little") == 0:  # timestamp-based (hash-based under SOURCE_DATE_EPOCH)
-            st = source.stat()
-            assert header[8:16] == (int(st.st_mtime) & 0xFFFFFFFF).to_bytes(4, "little") + (
-                st.st_size & 0xFFFFFFFF
-            ).to_bytes(4, "little"), f"{rel}: bytecode older than its source"
-        else:
-            assert header[8:16] == importlib.util.source_hash(source.read_bytes()), f"{rel}: bytecode of another source"
+    # The pipeline tests run with PYTHONDONTWRITEBYTECODE=1 (pipeline_helpers._env), so no job could
+    # write bytecode (recorded per job): what the copy's src holds is the workflow's compile before the
+    # first job (common.smk, onstart). Every module a job imported must have it, written before the job
+    # started and matching its source.
+    records = import_records(work)
+    assert records and all(r["dont_write_bytecode"] for r in records)
+    for r in records:
+        for rel in r["imported"]:
+            source = work / rel
+            pyc = Path(importlib.util.cache_from_source(str(source)))
+            assert pyc.exists(), f"{rel}: no bytecode"
+            assert pyc.stat().st_mtime_ns <= r["started_ns"], f"{rel}: bytecode written after {r['rule']} started"
+            header = pyc.read_bytes()[:16]
+            assert header[:4] == importlib.util.MAGIC_NUMBER, f"{rel}: bytecode of another Python"
+            if int.from_bytes(header[4:8], "little") == 0:  # timestamp-based (hash-based under SOURCE_DATE_EPOCH)
+                st = source.stat()
+                stamp = (int(st.st_mtime) & 0xFFFFFFFF).to_bytes(4, "little") + (st.st_size & 0xFFFFFFFF).to_bytes(
+                    4, "little"
+                )
+                assert header[8:16] == stamp, f"{rel}: the bytecode's source mtime or size is not the source's"
+            else:
+                assert header[8:16] == importlib.util.source_hash(source.read_bytes()), f"{rel}: another source"
 
 
 def test_no_script_job_imported_snakemake(work):

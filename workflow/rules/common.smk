@@ -37,17 +37,21 @@ if not script_preamble.apply():
     )
 
 
-# Every job imports the package. Where PYTHONDONTWRITEBYTECODE is set (this project's machine, many
+# Every job imports the package. Where PYTHONDONTWRITEBYTECODE is set (this project's machine, some
 # container images) no job writes the bytecode of what it imports, so each job compiled the package's
-# modules from source again: 176 M of a threshold job's 2,725 M instructions (callgrind, 2026-12-21).
-# Compiled once here before the first job (only modules newer than their bytecode: 0.3 s on a fresh
-# clone, 0.02 s after), the jobs read it. Nothing is written where the package cannot be written to.
+# modules from source again: a threshold job took 2,725 M instructions so and 2,549 M with the
+# bytecode there (callgrind, 2026-12-21). Compiled once here before the first job (modules whose
+# bytecode does not match their source's mtime; 0.32 s on a fresh clone and 0.07 s when up to date,
+# as a separate process), the jobs read it. A package directory this process cannot write to (an
+# installed package has its bytecode from pip) is left alone; compileall's failures are not printed.
 def compile_package_bytecode():
     import compileall
 
     import hybridbalance
 
-    compileall.compile_dir(os.path.dirname(hybridbalance.__file__), quiet=2)
+    package = os.path.dirname(hybridbalance.__file__)
+    if os.access(package, os.W_OK):
+        compileall.compile_dir(package, quiet=2)
 
 
 onstart:
