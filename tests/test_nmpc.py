@@ -440,6 +440,67 @@ def test_solver_and_expand_choose_the_casadi_plugin_and_graph(solver, plugin, ex
     assert graph == ("SXFunction" if expand else "MXFunction")
 
 
+@pytest.mark.parametrize(
+    "variant",
+    [
+        {},
+        {"input_interpolation": "zoh"},
+        {"terminal_weight": 3.0},
+        {"midpoint": "as_printed", "input_interpolation": "zoh", "terminal_weight": 0.5},
+        {"horizon": 2},
+        {"horizon": 1, "terminal_weight": 2.0},
+    ],
+)
+@pytest.mark.parametrize("reaction", [False, True])
+def test_the_stagewise_derivatives_are_casadis_own_to_rounding(variant, reaction):
+    """The compiled solver's jac_fg and hess_lag (built stage by stage) against CasADi's
+    derivatives of the flat, expanded NLP (another graph and another AD pass): the same sparsity
+    patterns, and the same values to rounding, at random points, weights and multipliers."""
+    from hybridbalance.controllers.nmpc import nlp_parameter, stagewise_derivatives
+
+    s, options = replace(FAST, **{"horizon": 6, **variant}), ModelOptions(body_reaction_torque=reaction)
+    ours = stagewise_derivatives(s, options)
+    flat = NMPCController(P, UMAX, DT, s, options).problem.solver
+    rng = np.random.default_rng(7)
+    weights = replace(s, Q=tuple(rng.uniform(0.5, 3.0, 4)), R=1.7, terminal_weight=s.terminal_weight)
+    nw, ng = 5 * s.horizon + 4, 4 * (s.horizon + 1)
+    for _ in range(3):
+        p = nlp_parameter(rng.normal(size=4), Parameters(m_h=rng.uniform(40, 100)), DT, weights)
+        w, lam_g, lam_f = rng.normal(size=nw), rng.normal(size=ng), rng.uniform(0.1, 2.0)
+        for name, args in (("jac_fg", [w, p]), ("hess_lag", [w, p, lam_f, lam_g])):
+            theirs = flat.get_function("nlp_jac_fg" if name == "jac_fg" else "nlp_hess_l")
+            mine = ours[name]
+            assert mine.name_out() == theirs.name_out()
+            for k, (a, b) in enumerate(zip(theirs.call(args), mine.call(args))):
+                assert mine.sparsity_out(k) == theirs.sparsity_out(k), (name, k)
+                a, b = np.array(ca.densify(a)), np.array(ca.densify(b))
+                assert np.abs(a).max() > 0
+                np.testing.assert_allclose(b, a, rtol=0, atol=1e-14 * np.abs(a).max(), err_msg=f"{name}[{k}]")
+
+
+def test_a_jit_sqp_build_compiles_the_stagewise_derivatives(monkeypatch):
+    """A JIT build of the SQP solver passes the stage-wise jac_fg and hess_lag, with the JIT
+    options; one that brings its own, and IPOPT, do not get them (recorded, not compiled)."""
+    from hybridbalance.controllers import nmpc
+
+    built = []
+    monkeypatch.setattr(nmpc, "stagewise_derivatives", lambda s, o, opts: built.append(opts) or {"hess_lag": "ours"})
+    monkeypatch.setattr(ca, "nlpsol", lambda name, plugin, nlp, opts: (plugin, opts))
+    monkeypatch.setattr(nmpc._Transcription, "__init__", lambda self: None)
+    t = nmpc._Transcription()
+    t.N, t.linear, t.ng = 4, True, 20
+    plugin, opts = t._build_solver(replace(FAST, horizon=4, jit=True), ModelOptions())
+    assert (plugin, opts["hess_lag"]) == ("sqpmethod", "ours")
+    assert built == [{k: opts[k] for k in ("jit", "compiler", "jit_options")}] and built[0]["jit"] is True
+    for s in (
+        replace(FAST, horizon=4, jit=True, solver_options={"hess_lag": "theirs"}),
+        replace(FAST, horizon=4, jit=True, solver="ipopt"),
+        replace(FAST, horizon=4),
+    ):
+        plugin, opts = t._build_solver(s, ModelOptions())
+        assert opts.get("hess_lag") in (None, "theirs") and len(built) == 1
+
+
 def test_zoh_with_the_as_printed_midpoint_plans_with_eq46_as_printed():
     from scipy.optimize import fsolve
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from dataclasses import replace
 
 import casadi as ca
@@ -71,7 +72,11 @@ def test_without_a_c_compiler_the_uncompiled_solver_is_saved_and_says_why(tmp_pa
 
 @pytest.mark.slow
 def test_a_saved_compiled_solver_runs_the_built_ones_closed_loop(tmp_path, fresh):
-    """The compile takes 10-60 s (gcc -O1 on the NLP's functions)."""
+    """The compile takes 1-5 s (gcc -O1 on the NLP's functions, the derivatives stage by stage).
+    The file runs without a compiler (a fresh interpreter with an empty PATH): the binary is in it."""
+    import subprocess
+    import sys
+
     built = _closed_loop(NMPCController(P, 80.0, 0.02, S))
     meta = save_solver(S, ModelOptions(), tmp_path / "s.casadi", compile=True)
     assert meta["compiled"] is True and meta["compiler"].endswith(" -O1") and meta["reason"] is None
@@ -79,11 +84,29 @@ def test_a_saved_compiled_solver_runs_the_built_ones_closed_loop(tmp_path, fresh
     solver_files.use_solver_files([tmp_path / "s.casadi"])
     c = NMPCController(P, 80.0, 0.02, S)
     assert c.problem.source == "compiled file s.casadi"
-    # the NLP's functions are the embedded binary (External), not CasADi's virtual machine (SXFunction)
-    assert {c.problem.solver.get_function(n).class_name() for n in ("nlp_fg", "nlp_jac_fg", "nlp_hess_l")} == {
-        "External"
-    }
-    np.testing.assert_allclose(_closed_loop(c), built, rtol=0, atol=1e-9)
+    # f and g are CasADi's function compiled (External, not the virtual machine's SXFunction); the
+    # derivatives are the stage-wise ones (MX calling mapped stages), compiled with the same flags
+    solver = c.problem.solver
+    assert solver.get_function("nlp_fg").class_name() == "External"
+    assert {solver.get_function(n).class_name() for n in ("nlp_jac_fg", "nlp_hess_l")} == {"MXFunction"}
+    loop = _closed_loop(c)
+    np.testing.assert_allclose(loop, built, rtol=0, atol=1e-9)
+    first = NMPCController(P, 80.0, 0.02, S).make_step(0.0, np.array([0.0, 0.5, 0.0, 0.0]))[0]
+    script = f"""
+import numpy as np
+from hybridbalance.controllers import solver_files
+from hybridbalance.controllers.nmpc import NMPCController
+from hybridbalance.model import Parameters
+from hybridbalance.settings import NMPCSettings
+solver_files.use_solver_files([{str(tmp_path / "s.casadi")!r}])
+c = NMPCController(Parameters(), 80.0, 0.02, NMPCSettings(horizon={S.horizon}))
+assert c.problem.source == "compiled file s.casadi", c.problem.source
+print(repr(c.make_step(0.0, np.array([0.0, 0.5, 0.0, 0.0]))[0]))
+"""
+    env = {"PATH": "", "PYTHONPATH": os.pathsep.join(sys.path)}
+    done = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert float(done.stdout) == first
 
 
 def test_a_jit_solver_without_a_compiler_is_saved_as_the_plain_solver(tmp_path, fresh, monkeypatch):

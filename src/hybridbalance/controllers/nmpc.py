@@ -158,6 +158,9 @@ class _Transcription:
         # copy in jit_options' directory (CasADi 3.8): building from inside that directory makes
         # them one file, removed with the solver, and leaves nothing in the checkout.
         with contextlib.chdir(opts["jit_options"]["directory"]) if s.jit else contextlib.nullcontext():
+            if s.jit and plugin == "sqpmethod" and not {"jac_fg", "hess_lag"} & set(opts):
+                jit = {k: opts[k] for k in ("jit", "compiler", "jit_options", "jit_serialize") if k in opts}
+                opts = {**opts, **stagewise_derivatives(s, options, jit)}
             return ca.nlpsol("nmpc", plugin, nlp, opts)
 
     def _build_shifts(self) -> None:
@@ -297,6 +300,111 @@ class _Transcription:
         return plugin, opts
 
 
+def stagewise_derivatives(s: NMPCSettings, options: ModelOptions, function_options: Mapping | None = None) -> dict:
+    """``sqpmethod``'s ``jac_fg`` and ``hess_lag`` for the NLP of :class:`_Transcription`, built
+    stage by stage: what a compiled solver uses (``s.jit``).
+
+    CasADi's own derivatives of the expanded NLP are one flat SX graph per function (the Hessian
+    45,554 instructions at N_p = 50), and gcc spends seconds per function on it (register allocation
+    in one huge C function). Here each Hermite-Simpson interval is a small SX function of its stage
+    ``z_i = [x_i, u_i, x_{i+1}(, u_{i+1})]``: its cost term, the cost's gradient, the defect and its
+    Jacobian, and the Hessian of ``lam_f * cost + lam_i . defect``, all in ``z_i``. The interior
+    intervals are one function ``map``-ped over the horizon, the last (held input, terminal term) one
+    of its own, and the stages' nonzeros are added into the NLP's (a constant sparse matrix, the
+    stages overlap in ``x_{i+1}, u_{i+1}``). The C code then holds each stage function once: measured
+    2.4 s to build the compiled default solver against 11.6 s for CasADi's flat functions (gcc -O1,
+    the same process). The sparsity patterns are CasADi's own and the values equal to rounding
+    (``tests/test_nmpc.py``); the dynamics at a node are evaluated in both intervals that meet there
+    (more arithmetic than the flat graph, which shares them), so this form is for compiled code only.
+    ``function_options``: the JIT options of both functions."""
+    import casadi as ca
+
+    N = int(s.horizon)
+    nw, ng = 5 * N + 4, 4 * (N + 1)
+    f = casadi_parametric_dynamics(options)
+    pars = [ca.SX.sym("theta", 8), ca.SX.sym("dt"), ca.SX.sym("Q", 4), ca.SX.sym("R"), ca.SX.sym("w_T")]
+    theta, dt, Qd, R, wT = pars
+    lam_f, lam = ca.SX.sym("lam_f"), ca.SX.sym("lam", 4)
+
+    def stage(nz: int, terminal: bool):
+        z = ca.SX.sym("z", nz)
+        x, u, x_next = z[0:4], z[4], z[5:9]
+        u_next = z[9] if nz == 10 else u  # 9: the held closure u_N = u_{N-1}, or zoh
+        d = hermite_simpson_residual(lambda x, u: f(x, u, theta), x, u, u_next, x_next, dt, midpoint=s.midpoint)
+        c = ca.dot(Qd * x, x) + R * u**2 + (wT * ca.dot(Qd * x_next, x_next) if terminal else 0)
+        fg = ca.Function("stage_fg", [z, *pars], [c, ca.gradient(c, z), d, ca.jacobian(d, z)])
+        hess = ca.Function("stage_hess", [z, lam_f, lam, *pars], [ca.hessian(lam_f * c + ca.dot(lam, d), z)[0]])
+        return fg, hess
+
+    n_inner = 10 if s.input_interpolation == "linear" else 9
+    inner_fg, inner_hess = stage(n_inner, False)
+    last_fg, last_hess = stage(9, s.terminal_weight > 0)
+    W, P, LF, LG = ca.MX.sym("x", nw), ca.MX.sym("p", PARAMETER_SIZE), ca.MX.sym("lam_f"), ca.MX.sym("lam_g", ng)
+    p = [P[4:12], P[12], P[13:17], P[17], P[18]]  # theta, dt, Q, R, w_T: the layout of nlp_parameter
+    z_last = W[5 * (N - 1) :]
+    lam_d = ca.reshape(LG[4:], 4, N)  # the defects' multipliers, one column per interval
+    offsets = [5 * i for i in range(N)]
+
+    def assemble(shape, row0, col0, parts):
+        """The matrix whose nonzeros are the sum of ``parts`` (stage outputs: N-1 mapped, the last,
+        each with its sparsity) placed at rows ``row0(i)`` and columns ``col0(i)`` of stage i."""
+        rows, cols, values = [], [], []
+        for value, sparsity, stages in parts:
+            for i in stages:
+                r, c = sparsity.get_triplet()
+                rows += [row0(i) + k for k in r]
+                cols += [col0(i) + k for k in c]
+            values.append(value)
+        sp = ca.Sparsity.triplet(*shape, rows, cols)
+        r, c = sp.get_triplet()
+        position = {rc: k for k, rc in enumerate(zip(r, c))}
+        index = [position[rc] for rc in zip(rows, cols)]
+        add = ca.DM(ca.Sparsity.triplet(sp.nnz(), len(index), index, list(range(len(index)))), 1.0)
+        return ca.MX(sp, ca.mtimes(add, ca.vertcat(*values)))
+
+    inner, last = range(N - 1), [N - 1]
+    if inner:
+        Z = ca.horzcat(*[W[5 * i : 5 * i + n_inner] for i in inner])
+        c_i, grad_i, d_i, jac_i = inner_fg.map(N - 1)(Z, *p)
+        h_i = inner_hess.map(N - 1)(Z, LF, lam_d[:, : N - 1], *p)
+    else:  # N_p = 1: the last interval alone
+        c_i, grad_i, d_i, jac_i, h_i = ca.MX(1, 0), ca.MX(0, 1), ca.MX(0, 1), ca.MX(0, 1), ca.MX(0, 1)
+    c_l, grad_l, d_l, jac_l = last_fg(z_last, *p)
+    grad = assemble(
+        (nw, 1),
+        offsets.__getitem__,
+        lambda i: 0,
+        [(grad_i.nz[:], inner_fg.sparsity_out(1), inner), (grad_l.nz[:], last_fg.sparsity_out(1), last)],
+    )
+    jac = assemble(
+        (ng, nw),
+        lambda i: 4 + 4 * i if i >= 0 else 0,
+        lambda i: offsets[i] if i >= 0 else 0,
+        [
+            (ca.DM.ones(4), ca.Sparsity.diag(4), [-1]),  # x_0 - x_meas
+            (jac_i.nz[:], inner_fg.sparsity_out(3), inner),
+            (jac_l.nz[:], last_fg.sparsity_out(3), last),
+        ],
+    )
+    h_l = last_hess(z_last, LF, lam_d[:, N - 1], *p)
+    hess = assemble(
+        (nw, nw),
+        offsets.__getitem__,
+        offsets.__getitem__,
+        [(h_i.nz[:], inner_hess.sparsity_out(0), inner), (h_l.nz[:], last_hess.sparsity_out(0), last)],
+    )
+    f_value, g = ca.sum2(c_i) + c_l, ca.vertcat(W[0:4] - P[0:4], ca.vec(d_i), d_l)
+    opts = dict(function_options or {})
+    return {
+        "jac_fg": ca.Function(
+            "nlp_jac_fg", [W, P], [f_value, grad, g, jac], ["x", "p"], ["f", "grad_f_x", "g", "jac_g_x"], opts
+        ),
+        "hess_lag": ca.Function(
+            "nlp_hess_l", [W, P, LF, LG], [hess], ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"], opts
+        ),
+    }
+
+
 NLP_GRAD_OPTIONS = ("calc_lam_p", "calc_lam_x", "calc_f", "calc_g", "calc_multipliers")
 """Nlpsol options that need its 'nlp_grad' function (CasADi 3.8's Nlpsol::init)."""
 
@@ -357,9 +465,12 @@ def structure_digest(settings: NMPCSettings, options: ModelOptions) -> str:
 _CACHE: dict[str, _Transcription] = {}
 
 COMPILE_FLAGS = ("-O1",)
-"""C compiler flags of a saved, compiled solver: measured on the default NLP, -O1 compiled in half
-the time of -O2 (29 s against 59 s on a loaded machine) and solved as fast (1.2 ms median per
-solve against 2.7 ms uncompiled); -O0 compiled in 8 s but solved in 2.2-2.5 ms."""
+"""C compiler flags of a saved, compiled solver. Measured on the default NLP with the stage-wise
+derivatives (:func:`stagewise_derivatives`; 2026-12-23, one process, 4 interleaved closed loops
+from 45 and 35 deg each): build 1.0 / 2.3 / 2.4 / 4.2 s with -O0 / -O1 / -O2 / -O3, median solve
+1.35-1.82 / 1.05-1.10 / 1.03-1.12 / 1.03-1.09 ms per repeat against 1.70-1.77 ms uncompiled.
+-O1: -O2 and -O3 solve no faster here. (With CasADi's flat derivatives -O1 had compiled in half
+the time of -O2, 29 against 59 s, and solved as fast.)"""
 
 
 def save_solver(settings: NMPCSettings, options: ModelOptions, path, compile: bool = True) -> dict[str, Any]:
