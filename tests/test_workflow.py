@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import re
+import shutil
 import subprocess
 from pathlib import Path
 
@@ -108,19 +109,19 @@ def test_every_artifact_exists_and_tables_have_no_nan(test_run):
 
 @pytest.mark.slow
 def test_every_nmpc_run_loaded_the_saved_solver_of_its_structure(test_run, tmp_path):
-    """The nmpc_solver rule saved one solver per structure (the test config's nmpc.compile is false:
-    uncompiled), and every run of the NMPC or the hybrid, the prototype twin's included, says it loaded
-    one of them. A changed horizon is another structure (a new nmpc_solver job); a changed mass,
-    sample time, bound, weight or fallback is not."""
+    """The nmpc_solver rule saved one solver per structure (nmpc.compile is true by default: compiled
+    where the machine has a C compiler, else uncompiled, saying so), and every run of the NMPC or the
+    hybrid, the prototype twin's included, says it loaded one of them. A changed horizon is another
+    structure (a new nmpc_solver job); a changed mass, sample time, bound, weight or fallback is not."""
     solvers = sorted((test_run / "results/solvers").glob("nmpc_*.casadi"))
     assert len(solvers) == 2, solvers  # the plant's model and its reaction-torque variant (the twin's too)
+    compiled = bool(shutil.which("cc") or shutil.which("gcc"))
     for path in solvers:
         meta = json.loads(Path(f"{path}.json").read_text())
         assert (meta["compiled"], meta["reason"]) == (
-            False,
-            "compile: false",
+            (True, None) if compiled else (False, "no C compiler (cc, gcc) on the PATH")
         ) and path.name == f"nmpc_{meta['digest']}.casadi"
-    names = {f"uncompiled file {p.name}" for p in solvers}
+    names = {f"{'compiled' if compiled else 'uncompiled'} file {p.name}" for p in solvers}
     seen = {}
     for run in sorted((test_run / "results").glob("**/*.json")):
         data = json.loads(run.read_text())

@@ -274,18 +274,19 @@ class NMPCSettings:
     expand: bool = True
     """Expand the MX graph to SX before solving (faster function evaluations; CasADi's default is false)."""
     jit: bool = False
-    """Just-in-time compile the NLP functions to C with the system compiler. Off: the build per
-    process costs more than it saves over the few hundred solves of a pipeline job (README)."""
-    compile: bool = False
+    """Just-in-time compile the NLP functions to C with the system compiler in every process that
+    builds the solver. Off: a process pays the compile (about 2.3 s for the SQP solver, gcc -O1,
+    2026-12-23) and a pipeline job's few hundred solves save about 0.6 ms each; the workflow
+    compiles once per structure instead (``compile``)."""
+    compile: bool = True
     """Whether the workflow's rule ``nmpc_solver`` compiles the solver it saves for the jobs (JIT to
-    C, -O1, the binary embedded in the file). Off: on a cold run of the default target the compile
-    costs more than it saves (measured 2026-12-19, fresh clones, 2 cores: 186.6 s without the saved
-    solver, 214.4 s with it compiled; 2 structures x 32 s to compile, 17 s of the jobs' CPU saved:
-    the pipeline's NMPC jobs run few solves). On: for long NMPC runs of the default target, or reruns
-    with changed parameters, which reuse the compiled file (README, performance; the forensic runs
-    build their own solvers). Off, or
-    without a C compiler, the rule saves the uncompiled solver, whose load costs about what a build
-    costs (0.22 s against 0.18-0.30 s here); the closed loops are the same to the bit either way."""
+    C, -O1, the derivatives stage by stage: :func:`hybridbalance.controllers.nmpc.stagewise_derivatives`;
+    the binary embedded in the file, so a job needs no compiler). On since 2026-12-23: the compile
+    takes about 2.3 s per structure and a solve about 1.05-1.10 ms instead of 1.70-1.77 ms; cold
+    runs of the default target on fresh clones (README, performance) are faster with it. (Until
+    then off: CasADi's flat derivatives took 10-32 s per structure to compile, more than the jobs
+    saved.) Off, or without a C compiler, the rule saves the uncompiled solver (CasADi's flat
+    functions); the closed loops then differ by rounding (1.7e-14 rad from 45 deg)."""
     warm_start: bool = True
     """Initialise each solve with the plan of the previous one shifted by one sample."""
     warm_start_dual: bool = True

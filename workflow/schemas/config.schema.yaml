@@ -155,7 +155,7 @@ properties:
       qpsol: {type: string, enum: [qrqp, qpoases, osqp, hpipm], description: "QP solver of sqpmethod/rti (-).", default: qrqp}
       expand: {type: boolean, description: "Expand the MX graph to SX before solving (-).", default: true}
       jit: {type: boolean, description: "Just-in-time compile the NLP functions with the system C compiler (-).", default: false}
-      compile: {type: boolean, description: "Whether the workflow compiles the NMPC solver it saves for the jobs (rule nmpc_solver) (-).", default: false}
+      compile: {type: boolean, description: "Whether the workflow compiles the NMPC solver it saves for the jobs (rule nmpc_solver) (-).", default: true}
       warm_start: {type: boolean, description: "Start each solve from the shifted previous plan (-).", default: true}
       warm_start_dual: {type: boolean, description: "Also warm-start the multipliers (-).", default: true}
       initial_guess: {type: string, enum: [lqr_rollout, zeros], description: "Guess of a cold start (-).", default: lqr_rollout}
