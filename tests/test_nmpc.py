@@ -287,17 +287,24 @@ class _StopBuild(Exception):
 
 def _nlpsol_call(monkeypatch, settings):
     """What the transcription hands to ``casadi.nlpsol`` (name, plugin, options, working
-    directory), recorded by a stand-in that stops the build before anything is compiled."""
+    directory), recorded by a stand-in that stops the build before anything is compiled; and the
+    JIT options and working directory with which it asks for the stage-wise derivatives (a
+    recorder too: built with JIT options, they would compile)."""
     seen = {}
 
     def record(name, plugin, nlp, opts):
         seen.update(name=name, plugin=plugin, opts=opts, cwd=os.getcwd())
         raise _StopBuild
 
+    def stagewise(s, options, jit):
+        seen.update(stagewise=jit, stagewise_cwd=os.getcwd())
+        return {}
+
     from hybridbalance.controllers import nmpc
 
     monkeypatch.setattr(nmpc, "_CACHE", {})  # built now, not taken from an earlier test
     monkeypatch.setattr(ca, "nlpsol", record)
+    monkeypatch.setattr(nmpc, "stagewise_derivatives", stagewise)
     with pytest.raises(_StopBuild):
         NMPCController(P, UMAX, DT, settings)
     monkeypatch.undo()
@@ -320,8 +327,11 @@ def test_jit_build_is_asked_of_gcc_in_the_temporary_directory_without_compiling(
     jit = {"compiler": "gcc", "flags": ["-O2"], "verbose": False, "directory": f"{tmp_path}{os.sep}"}
     assert opts["jit_options"] == jit
     assert seen["cwd"] == str(tmp_path) and os.getcwd() == here
+    assert seen["stagewise"] == {k: opts[k] for k in ("jit", "compiler", "jit_options")}
+    assert seen["stagewise_cwd"] == str(tmp_path)
     plain = _nlpsol_call(monkeypatch, replace(FAST, horizon=2))
     assert "jit" not in plain["opts"] and "jit_options" not in plain["opts"] and plain["cwd"] == here
+    assert "stagewise" not in plain
 
 
 # ---------------------------------------------------------------- configuration reaches the solver
@@ -479,8 +489,10 @@ def test_the_stagewise_derivatives_are_casadis_own_to_rounding(variant, reaction
 
 
 def test_a_jit_sqp_build_compiles_the_stagewise_derivatives(monkeypatch):
-    """A JIT build of the SQP solver passes the stage-wise jac_fg and hess_lag, with the JIT
-    options; one that brings its own, and IPOPT, do not get them (recorded, not compiled)."""
+    """A JIT build of the SQP solver (sqpmethod and rti) passes the stage-wise jac_fg and
+    hess_lag, with its JIT options (jit_serialize included, as save_solver sets it); one that
+    brings its own jac_fg or hess_lag, IPOPT and a build without JIT do not get them (recorded,
+    not compiled)."""
     from hybridbalance.controllers import nmpc
 
     built = []
@@ -489,16 +501,21 @@ def test_a_jit_sqp_build_compiles_the_stagewise_derivatives(monkeypatch):
     monkeypatch.setattr(nmpc._Transcription, "__init__", lambda self: None)
     t = nmpc._Transcription()
     t.N, t.linear, t.ng = 4, True, 20
-    plugin, opts = t._build_solver(replace(FAST, horizon=4, jit=True), ModelOptions())
-    assert (plugin, opts["hess_lag"]) == ("sqpmethod", "ours")
-    assert built == [{k: opts[k] for k in ("jit", "compiler", "jit_options")}] and built[0]["jit"] is True
+    jit = replace(FAST, horizon=4, jit=True)
+    for s in (jit, replace(jit, solver="rti"), replace(jit, solver_options={"jit_serialize": "embed"})):
+        plugin, opts = t._build_solver(s, ModelOptions())
+        assert (plugin, opts["hess_lag"]) == ("sqpmethod", "ours")
+        keys = ("jit", "compiler", "jit_options", "jit_serialize")
+        assert built[-1] == {k: opts[k] for k in keys if k in opts} and built[-1]["jit"] is True
+    assert len(built) == 3 and built[-1]["jit_serialize"] == "embed" and "jit_serialize" not in built[0]
     for s in (
-        replace(FAST, horizon=4, jit=True, solver_options={"hess_lag": "theirs"}),
-        replace(FAST, horizon=4, jit=True, solver="ipopt"),
+        replace(jit, solver_options={"hess_lag": "theirs"}),
+        replace(jit, solver_options={"jac_fg": "theirs"}),
+        replace(jit, solver="ipopt"),
         replace(FAST, horizon=4),
     ):
         plugin, opts = t._build_solver(s, ModelOptions())
-        assert opts.get("hess_lag") in (None, "theirs") and len(built) == 1
+        assert opts.get("hess_lag") != "ours" and len(built) == 3
 
 
 def test_zoh_with_the_as_printed_midpoint_plans_with_eq46_as_printed():

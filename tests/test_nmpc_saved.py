@@ -72,8 +72,10 @@ def test_without_a_c_compiler_the_uncompiled_solver_is_saved_and_says_why(tmp_pa
 
 @pytest.mark.slow
 def test_a_saved_compiled_solver_runs_the_built_ones_closed_loop(tmp_path, fresh):
-    """The compile takes 1-5 s (gcc -O1 on the NLP's functions, the derivatives stage by stage).
-    The file runs without a compiler (a fresh interpreter with an empty PATH): the binary is in it."""
+    """The compile takes a few seconds (gcc -O1 on the NLP's functions, the derivatives stage by
+    stage; 2.25 s at the default N_p = 50, commit 421f114). The file runs without a compiler (a fresh
+    interpreter with an empty PATH, where a file holding the C source instead of the binary fails
+    to load: it cannot be compiled there): the binary is in it."""
     import subprocess
     import sys
 
@@ -85,7 +87,7 @@ def test_a_saved_compiled_solver_runs_the_built_ones_closed_loop(tmp_path, fresh
     c = NMPCController(P, 80.0, 0.02, S)
     assert c.problem.source == "compiled file s.casadi"
     # f and g are CasADi's function compiled (External, not the virtual machine's SXFunction); the
-    # derivatives are the stage-wise ones (MX calling mapped stages), compiled with the same flags
+    # derivatives are the stage-wise ones (MX calling mapped stages; compiled: the run below)
     solver = c.problem.solver
     assert solver.get_function("nlp_fg").class_name() == "External"
     assert {solver.get_function(n).class_name() for n in ("nlp_jac_fg", "nlp_hess_l")} == {"MXFunction"}
@@ -107,6 +109,14 @@ print(repr(c.make_step(0.0, np.array([0.0, 0.5, 0.0, 0.0]))[0]))
     done = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr[-2000:]
     assert float(done.stdout) == first
+    # the control: the same solver saved with its C source (compiled again on loading) fails there
+    as_source = {"jit_options": {"compiler": meta["compiler"].split()[0], "flags": ["-O1"]}, "jit_serialize": "source"}
+    (tmp_path / "source.casadi").write_text(
+        nmpc._Transcription(replace(S, jit=True, solver_options=as_source), ModelOptions()).solver.serialize()
+    )
+    load = f"import casadi; casadi.Function.deserialize(open({str(tmp_path / 'source.casadi')!r}).read())"
+    failed = subprocess.run([sys.executable, "-c", load], env=env, capture_output=True, text=True, timeout=300)
+    assert failed.returncode != 0 and "Compilation failed" in failed.stderr, failed.stderr[-2000:]
 
 
 def test_a_jit_solver_without_a_compiler_is_saved_as_the_plain_solver(tmp_path, fresh, monkeypatch):

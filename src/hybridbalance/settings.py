@@ -274,19 +274,23 @@ class NMPCSettings:
     expand: bool = True
     """Expand the MX graph to SX before solving (faster function evaluations; CasADi's default is false)."""
     jit: bool = False
-    """Just-in-time compile the NLP functions to C with the system compiler in every process that
-    builds the solver. Off: a process pays the compile (about 2.3 s for the SQP solver, gcc -O1,
-    2026-12-23) and a pipeline job's few hundred solves save about 0.6 ms each; the workflow
-    compiles once per structure instead (``compile``)."""
+    """Just-in-time compile the NLP functions to C with the system compiler (gcc -O2) in every
+    process that builds the solver. Off: a process pays the compile (sqpmethod 2.42 s, rti 2.31 s
+    in the benchmark run of 2026-12-23; IPOPT 30-34 s) and saves 0.7 / 1.3 ms per solve (SQP + qrqp
+    1.81 / 2.39 ms built plain against 1.08 / 1.10 ms with JIT, 45 / 35 deg, the same run), less
+    than the compile over a pipeline job's few hundred solves; the workflow compiles once per
+    structure instead (``compile``)."""
     compile: bool = True
     """Whether the workflow's rule ``nmpc_solver`` compiles the solver it saves for the jobs (JIT to
     C, -O1, the derivatives stage by stage: :func:`hybridbalance.controllers.nmpc.stagewise_derivatives`;
     the binary embedded in the file, so a job needs no compiler). On since 2026-12-23: the compile
-    takes about 2.3 s per structure and a solve about 1.05-1.10 ms instead of 1.70-1.77 ms; cold
-    runs of the default target on fresh clones (README, performance) are faster with it. (Until
-    then off: CasADi's flat derivatives took 10-32 s per structure to compile, more than the jobs
-    saved.) Off, or without a C compiler, the rule saves the uncompiled solver (CasADi's flat
-    functions); the closed loops then differ by rounding (1.7e-14 rad from 45 deg)."""
+    takes about 2.2 s per structure, and in the benchmark run of that day a solve took 1.09 / 1.09 ms
+    instead of 2.25 / 1.75 ms (45 / 35 deg) and a job (load and one closed loop) 0.31 / 0.30 s
+    instead of 0.54 / 0.51 s. Cold runs of the default target that day did not separate the two
+    (README, performance). Until then off: CasADi's flat derivatives took 9.7-32 s per structure to
+    compile, more than the jobs saved. Off, or without a C compiler, the rule saves the uncompiled
+    solver (CasADi's flat functions); the closed loops then differ by rounding (1.7e-14 rad from 45
+    deg)."""
     warm_start: bool = True
     """Initialise each solve with the plan of the previous one shifted by one sample."""
     warm_start_dual: bool = True

@@ -94,7 +94,8 @@ class _Transcription:
     change). The closed loop is the same to 1e-13 rad.
 
     The dynamics ``f(x_i, u_i)`` are evaluated once per node and shared by the two
-    intervals that meet there.
+    intervals that meet there (in the NLP and CasADi's derivatives of it; a compiled SQP solver's
+    derivatives, :func:`stagewise_derivatives`, evaluate them per interval).
     """
 
     def __init__(self, s: NMPCSettings, options: ModelOptions, solver=None, source: str = "built"):
@@ -302,21 +303,25 @@ class _Transcription:
 
 def stagewise_derivatives(s: NMPCSettings, options: ModelOptions, function_options: Mapping | None = None) -> dict:
     """``sqpmethod``'s ``jac_fg`` and ``hess_lag`` for the NLP of :class:`_Transcription`, built
-    stage by stage: what a compiled solver uses (``s.jit``).
+    stage by stage: what a JIT-compiled SQP solver (``solver`` 'sqpmethod' or 'rti' with ``jit``,
+    and so the compiled file of :func:`save_solver`) uses, unless its ``solver_options`` bring
+    their own ``jac_fg`` or ``hess_lag`` (then both are CasADi's). IPOPT and fatrop do not use it.
 
     CasADi's own derivatives of the expanded NLP are one flat SX graph per function (the Hessian
-    45,554 instructions at N_p = 50), and gcc spends seconds per function on it (register allocation
-    in one huge C function). Here each Hermite-Simpson interval is a small SX function of its stage
-    ``z_i = [x_i, u_i, x_{i+1}(, u_{i+1})]``: its cost term, the cost's gradient, the defect and its
-    Jacobian, and the Hessian of ``lam_f * cost + lam_i . defect``, all in ``z_i``. The interior
-    intervals are one function ``map``-ped over the horizon, the last (held input, terminal term) one
-    of its own, and the stages' nonzeros are added into the NLP's (a constant sparse matrix, the
-    stages overlap in ``x_{i+1}, u_{i+1}``). The C code then holds each stage function once: measured
-    2.4 s to build the compiled default solver against 11.6 s for CasADi's flat functions (gcc -O1,
-    the same process). The sparsity patterns are CasADi's own and the values equal to rounding
-    (``tests/test_nmpc.py``); the dynamics at a node are evaluated in both intervals that meet there
-    (more arithmetic than the flat graph, which shares them), so this form is for compiled code only.
-    ``function_options``: the JIT options of both functions."""
+    45,554 instructions at N_p = 50), and gcc spends seconds on each (compiled one at a time,
+    2026-12-23: nlp_fg 0.9 s, nlp_hess_l 3.8 s, nlp_jac_fg 7.0 s; by the issue's note of
+    2026-12-21, most of it in register allocation). Here each Hermite-Simpson interval is a small SX
+    function of its stage ``z_i = [x_i, u_i, x_{i+1}(, u_{i+1})]``: its cost term, the cost's
+    gradient, the defect and its Jacobian, and the Hessian of ``lam_f * cost + lam_i . defect``, all
+    in ``z_i``. The interior intervals are one function ``map``-ped over the horizon, the last (held
+    input, terminal term) one of its own, and the stages' nonzeros are added into the NLP's (a
+    constant sparse matrix, the stages overlap in ``x_{i+1}, u_{i+1}``). The C code then holds each
+    stage function once: measured 2.25 s to build the compiled default solver against 11.55 s with
+    CasADi's flat functions (gcc -O1, one process; commit 421f114). The sparsity patterns are
+    CasADi's own and the values equal to rounding (``tests/test_nmpc.py``). Uncompiled, this form is
+    the slower (its Hessian 330-380 us a call against 250 us), presumably because the dynamics at a
+    node are evaluated in both intervals that meet there, where the flat graph shares them; so it is
+    for compiled code only. ``function_options``: the JIT options of both functions."""
     import casadi as ca
 
     N = int(s.horizon)
@@ -520,8 +525,9 @@ def save_solver(settings: NMPCSettings, options: ModelOptions, path, compile: bo
 
 def _transcription(settings: NMPCSettings, options: ModelOptions) -> _Transcription:
     """The solver of this structure: from this process' cache, else from a file registered with
-    :func:`hybridbalance.controllers.solver_files.use_solver_files`, else built (~0.3 s; with
-    ``jit`` 15-60 s)."""
+    :func:`hybridbalance.controllers.solver_files.use_solver_files`, else built (0.1-0.2 s in the
+    benchmark run of 2026-12-23; with ``jit`` about 2.4 s for sqpmethod and rti, 30-34 s for
+    IPOPT)."""
     key = structure_key(settings, options)
     if key not in _CACHE:
         saved = registered(key)
