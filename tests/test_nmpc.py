@@ -480,12 +480,29 @@ def test_the_stagewise_derivatives_are_casadis_own_to_rounding(variant, reaction
         for name, args in (("jac_fg", [w, p]), ("hess_lag", [w, p, lam_f, lam_g])):
             theirs = flat.get_function("nlp_jac_fg" if name == "jac_fg" else "nlp_hess_l")
             mine = ours[name]
-            assert mine.name_out() == theirs.name_out()
+            names = lambda f: (f.name(), f.name_in(), f.name_out())  # noqa: E731
+            assert names(mine) == names(theirs)
             for k, (a, b) in enumerate(zip(theirs.call(args), mine.call(args))):
                 assert mine.sparsity_out(k) == theirs.sparsity_out(k), (name, k)
                 a, b = np.array(ca.densify(a)), np.array(ca.densify(b))
                 assert np.abs(a).max() > 0
                 np.testing.assert_allclose(b, a, rtol=0, atol=1e-14 * np.abs(a).max(), err_msg=f"{name}[{k}]")
+
+
+def test_the_stagewise_derivatives_take_the_function_options_given(capsys):
+    """Both functions are made with the options given (the JIT options of a compiled build): here
+    ``print_in``, which shows without compiling."""
+    from hybridbalance.controllers.nmpc import stagewise_derivatives
+
+    ours = stagewise_derivatives(replace(FAST, horizon=2), ModelOptions(), {"print_in": True})
+    w, p = np.zeros(14), np.ones(19)
+    ours["jac_fg"](w, p)
+    assert "Function nlp_jac_fg" in capsys.readouterr().out
+    ours["hess_lag"](w, p, 1.0, np.zeros(12))
+    assert "Function nlp_hess_l" in capsys.readouterr().out
+    plain = stagewise_derivatives(replace(FAST, horizon=2), ModelOptions())
+    plain["hess_lag"](w, p, 1.0, np.zeros(12))
+    assert capsys.readouterr().out == ""
 
 
 def test_a_jit_sqp_build_compiles_the_stagewise_derivatives(monkeypatch):
@@ -495,16 +512,21 @@ def test_a_jit_sqp_build_compiles_the_stagewise_derivatives(monkeypatch):
     not compiled)."""
     from hybridbalance.controllers import nmpc
 
-    built = []
-    monkeypatch.setattr(nmpc, "stagewise_derivatives", lambda s, o, opts: built.append(opts) or {"hess_lag": "ours"})
+    built, asked = [], []
+    monkeypatch.setattr(
+        nmpc,
+        "stagewise_derivatives",
+        lambda s, o, opts: asked.append((s, o)) or built.append(opts) or {"hess_lag": "ours"},
+    )
     monkeypatch.setattr(ca, "nlpsol", lambda name, plugin, nlp, opts: (plugin, opts))
     monkeypatch.setattr(nmpc._Transcription, "__init__", lambda self: None)
     t = nmpc._Transcription()
     t.N, t.linear, t.ng = 4, True, 20
     jit = replace(FAST, horizon=4, jit=True)
     for s in (jit, replace(jit, solver="rti"), replace(jit, solver_options={"jit_serialize": "embed"})):
-        plugin, opts = t._build_solver(s, ModelOptions())
+        plugin, opts = t._build_solver(s, ModelOptions(body_reaction_torque=True))
         assert (plugin, opts["hess_lag"]) == ("sqpmethod", "ours")
+        assert asked[-1] == (s, ModelOptions(body_reaction_torque=True))  # the structure's own NLP
         keys = ("jit", "compiler", "jit_options", "jit_serialize")
         assert built[-1] == {k: opts[k] for k in keys if k in opts} and built[-1]["jit"] is True
     assert len(built) == 3 and built[-1]["jit_serialize"] == "embed" and "jit_serialize" not in built[0]
