@@ -63,7 +63,7 @@ nmpc:                # NMPCSettings, Sect. 3.3, Eqs. 38-40
   qpsol: qrqp
   expand: true
   jit: false
-  compile: true                 # the nmpc_solver rule compiles each NMPC structure (about 2 s); false: uncompiled
+  compile: true                 # the nmpc_solver rule compiles each NMPC structure; false: uncompiled
   warm_start: true
   warm_start_dual: true
   initial_guess: lqr_rollout

@@ -267,30 +267,28 @@ class NMPCSettings:
     the standard scheme, so the misprint is taken as typographical."""
     solver: Literal["ipopt", "fatrop", "sqpmethod", "rti"] = "sqpmethod"
     """NLP solver. Default: CasADi's SQP with the sparse active-set QP solver qrqp, exact Hessian,
-    expanded, primal-dual warm start: the fastest configuration that meets the accuracy target
-    without JIT (README, performance). 'ipopt' is the reference; 'rti' one SQP step per sample."""
+    expanded, primal-dual warm start: per job the fastest configuration that meets the accuracy
+    target at both angles, run compiled from the ``nmpc_solver`` rule's file (``compile``; README,
+    performance). 'ipopt' is the reference; 'rti' one SQP step per sample."""
     qpsol: str = "qrqp"
     """QP solver for 'sqpmethod' and 'rti' (e.g. 'qrqp', 'osqp', 'qpoases', 'hpipm')."""
     expand: bool = True
     """Expand the MX graph to SX before solving (faster function evaluations; CasADi's default is false)."""
     jit: bool = False
     """Just-in-time compile the NLP functions to C with the system compiler (gcc -O2) in every
-    process that builds the solver. Off: a process pays the compile (sqpmethod 2.42 s, rti 2.31 s
-    in the benchmark run of 2026-12-23; IPOPT 30-34 s) and saves 0.7 / 1.3 ms per solve (SQP + qrqp
-    1.81 / 2.39 ms built plain against 1.08 / 1.10 ms with JIT, 45 / 35 deg, the same run), less
-    than the compile over a pipeline job's few hundred solves; the workflow compiles once per
+    process that builds the solver. Off: every job would pay the compile, more than its closed
+    loops save (README, performance, "Compiled, stage by stage"); the workflow compiles once per
     structure instead (``compile``)."""
     compile: bool = True
     """Whether the workflow's rule ``nmpc_solver`` compiles the solver it saves for the jobs (JIT to
-    C, -O1, the derivatives stage by stage: :func:`hybridbalance.controllers.nmpc.stagewise_derivatives`;
-    the binary embedded in the file, so a job needs no compiler). On since 2026-12-23: the compile
-    takes about 2.2 s per structure, and in the benchmark run of that day a solve took 1.09 / 1.09 ms
-    instead of 2.25 / 1.75 ms (45 / 35 deg) and a job (load and one closed loop) 0.31 / 0.30 s
-    instead of 0.54 / 0.51 s. Cold runs of the default target that day did not separate the two
-    (README, performance). Until then off: CasADi's flat derivatives took 9.7-32 s per structure to
-    compile, more than the jobs saved. Off, or without a C compiler, the rule saves the uncompiled
-    solver (CasADi's flat functions); the closed loops then differ by rounding (1.7e-14 rad from 45
-    deg)."""
+    C with ``nmpc.COMPILE_FLAGS``, the derivatives stage by stage:
+    :func:`hybridbalance.controllers.nmpc.stagewise_derivatives`; the binary embedded in the file,
+    so a job needs no compiler). On since 2026-12-23: the compile takes seconds per structure and
+    the jobs' solves are faster with it; off until then, when CasADi's flat derivatives took tens
+    of seconds to compile (README, performance, "Compiled, stage by stage", gives the measured
+    times). Off, or without a C compiler, the rule saves the uncompiled solver (CasADi's flat
+    functions); the closed loops then differ by rounding (``tests/test_nmpc_saved.py``: within
+    1e-9 rad)."""
     warm_start: bool = True
     """Initialise each solve with the plan of the previous one shifted by one sample."""
     warm_start_dual: bool = True

@@ -304,24 +304,23 @@ class _Transcription:
 def stagewise_derivatives(s: NMPCSettings, options: ModelOptions, function_options: Mapping | None = None) -> dict:
     """``sqpmethod``'s ``jac_fg`` and ``hess_lag`` for the NLP of :class:`_Transcription`, built
     stage by stage: what a JIT-compiled SQP solver (``solver`` 'sqpmethod' or 'rti' with ``jit``,
-    and so the compiled file of :func:`save_solver`) uses, unless its ``solver_options`` bring
-    their own ``jac_fg`` or ``hess_lag`` (then both are CasADi's). IPOPT and fatrop do not use it.
+    and so the compiled file of :func:`save_solver`) uses, unless its ``solver_options`` bring a
+    ``jac_fg`` or ``hess_lag`` of their own (then neither is stage-wise: the one given is used and
+    CasADi builds the other). IPOPT and fatrop do not use it.
 
     CasADi's own derivatives of the expanded NLP are one flat SX graph per function (the Hessian
-    45,554 instructions at N_p = 50), and gcc spends seconds on each (compiled one at a time,
-    2026-12-23: nlp_fg 0.9 s, nlp_hess_l 3.8 s, nlp_jac_fg 7.0 s; by the issue's note of
-    2026-12-21, most of it in register allocation). Here each Hermite-Simpson interval is a small SX
-    function of its stage ``z_i = [x_i, u_i, x_{i+1}(, u_{i+1})]``: its cost term, the cost's
-    gradient, the defect and its Jacobian, and the Hessian of ``lam_f * cost + lam_i . defect``, all
-    in ``z_i``. The interior intervals are one function ``map``-ped over the horizon, the last (held
-    input, terminal term) one of its own, and the stages' nonzeros are added into the NLP's (a
-    constant sparse matrix, the stages overlap in ``x_{i+1}, u_{i+1}``). The C code then holds each
-    stage function once: measured 2.25 s to build the compiled default solver against 11.55 s with
-    CasADi's flat functions (gcc -O1, one process; commit 421f114). The sparsity patterns are
-    CasADi's own and the values equal to rounding (``tests/test_nmpc.py``). Uncompiled, this form is
-    the slower (its Hessian 330-380 us a call against 250 us), presumably because the dynamics at a
-    node are evaluated in both intervals that meet there, where the flat graph shares them; so it is
-    for compiled code only. ``function_options``: the JIT options of both functions."""
+    45,554 instructions at N_p = 50), on which gcc spends seconds each (presumably most of it in
+    register allocation, commit 421f114). Here each Hermite-Simpson interval is a small SX function
+    of its stage ``z_i = [x_i, u_i, x_{i+1}(, u_{i+1})]``: its cost term, the cost's gradient, the
+    defect and its Jacobian, and the Hessian of ``lam_f * cost + lam_i . defect``, all in ``z_i``.
+    The interior intervals are one function ``map``-ped over the horizon, the last (held input,
+    terminal term) one of its own, and the stages' nonzeros are added into the NLP's (a constant
+    sparse matrix, the stages overlap in ``x_{i+1}, u_{i+1}``). The C code then holds each stage
+    function once and compiles in a fraction of the time (README, performance, "Compiled, stage by
+    stage"). The sparsity patterns are CasADi's own and the values equal to rounding
+    (``tests/test_nmpc.py``). Uncompiled, this form is the slower, presumably because the dynamics
+    at a node are evaluated in both intervals that meet there, where the flat graph shares them;
+    so it is for compiled code only. ``function_options``: the JIT options of both functions."""
     import casadi as ca
 
     N = int(s.horizon)
@@ -470,12 +469,8 @@ def structure_digest(settings: NMPCSettings, options: ModelOptions) -> str:
 _CACHE: dict[str, _Transcription] = {}
 
 COMPILE_FLAGS = ("-O1",)
-"""C compiler flags of a saved, compiled solver. Measured on the default NLP with the stage-wise
-derivatives (:func:`stagewise_derivatives`; 2026-12-23, one process, 4 interleaved closed loops
-from 45 and 35 deg each): build 1.0 / 2.3 / 2.4 / 4.2 s with -O0 / -O1 / -O2 / -O3, median solve
-1.35-1.82 / 1.05-1.10 / 1.03-1.12 / 1.03-1.09 ms per repeat against 1.70-1.77 ms uncompiled.
--O1: -O2 and -O3 solve no faster here. (With CasADi's flat derivatives -O1 had compiled in half
-the time of -O2, 29 against 59 s, and solved as fast.)"""
+"""C compiler flags of a saved, compiled solver: -O2 and -O3 solved the default NLP no faster, in
+more build time, and -O0 slower (README, performance, "Compiled, stage by stage")."""
 
 
 def save_solver(settings: NMPCSettings, options: ModelOptions, path, compile: bool = True) -> dict[str, Any]:
@@ -525,9 +520,8 @@ def save_solver(settings: NMPCSettings, options: ModelOptions, path, compile: bo
 
 def _transcription(settings: NMPCSettings, options: ModelOptions) -> _Transcription:
     """The solver of this structure: from this process' cache, else from a file registered with
-    :func:`hybridbalance.controllers.solver_files.use_solver_files`, else built (0.1-0.2 s in the
-    benchmark run of 2026-12-23; with ``jit`` about 2.4 s for sqpmethod and rti, 30-34 s for
-    IPOPT)."""
+    :func:`hybridbalance.controllers.solver_files.use_solver_files`, else built (a fraction of a second;
+    with ``jit`` seconds for sqpmethod and rti, tens of seconds for IPOPT: README, performance)."""
     key = structure_key(settings, options)
     if key not in _CACHE:
         saved = registered(key)
