@@ -130,8 +130,7 @@ class _Transcription:
         X = [ca.MX.sym(f"x{i}", 4) for i in range(N + 1)]
         U = [ca.MX.sym(f"u{i}") for i in range(N)]
         P = ca.MX.sym("p", PARAMETER_SIZE)
-        x_meas, theta = P[0:4], P[4:12]
-        dt, Qd, R, wT = P[12], P[13:17], P[17], P[18]
+        x_meas, theta, dt, Qd, R, wT = parameter_parts(P)
         # stage-wise: x_index / u_index above
         w = [v for i in range(N + 1) for v in ([X[i], U[i]] if i < N else [X[i]])]
         J = 0
@@ -344,60 +343,46 @@ def stagewise_derivatives(s: NMPCSettings, options: ModelOptions, function_optio
     inner_fg, inner_hess = stage(n_inner, False)
     last_fg, last_hess = stage(9, s.terminal_weight > 0)
     W, P, LF, LG = ca.MX.sym("x", nw), ca.MX.sym("p", PARAMETER_SIZE), ca.MX.sym("lam_f"), ca.MX.sym("lam_g", ng)
-    p = [P[4:12], P[12], P[13:17], P[17], P[18]]  # theta, dt, Q, R, w_T: the layout of nlp_parameter
-    z_last = W[5 * (N - 1) :]
+    x_meas, *p = parameter_parts(P)
+    last = 5 * (N - 1)  # the last interval's first variable
+    z_last = W[last:]
     lam_d = ca.reshape(LG[4:], 4, N)  # the defects' multipliers, one column per interval
-    offsets = [5 * i for i in range(N)]
 
-    def assemble(shape, row0, col0, parts):
-        """The matrix whose nonzeros are the sum of ``parts`` (stage outputs: N-1 mapped, the last,
-        each with its sparsity) placed at rows ``row0(i)`` and columns ``col0(i)`` of stage i."""
-        rows, cols, values = [], [], []
-        for value, sparsity, stages in parts:
-            for i in stages:
-                r, c = sparsity.get_triplet()
-                rows += [row0(i) + k for k in r]
-                cols += [col0(i) + k for k in c]
-            values.append(value)
+    def assemble(shape, parts):
+        """The matrix whose nonzeros are the sums of ``parts``' nonzeros: each part is the stacked
+        nonzeros of stage outputs of one sparsity, and the (row, column) of each stage's block."""
+        rows, cols = [], []
+        for _, sparsity, corners in parts:
+            r, c = sparsity.get_triplet()
+            for r0, c0 in corners:
+                rows += [r0 + k for k in r]
+                cols += [c0 + k for k in c]
         sp = ca.Sparsity.triplet(*shape, rows, cols)
         r, c = sp.get_triplet()
         position = {rc: k for k, rc in enumerate(zip(r, c))}
         index = [position[rc] for rc in zip(rows, cols)]
         add = ca.DM(ca.Sparsity.triplet(sp.nnz(), len(index), index, list(range(len(index)))), 1.0)
-        return ca.MX(sp, ca.mtimes(add, ca.vertcat(*values)))
+        return ca.MX(sp, ca.mtimes(add, ca.vertcat(*(value for value, _, _ in parts))))
 
-    inner, last = range(N - 1), [N - 1]
-    if inner:
+    # stage i's variables start at 5 i, its defect's rows at 4 + 4 i; [x_0 - x_meas] is rows 0-3
+    c_l, grad_l, d_l, jac_l = last_fg(z_last, *p)
+    h_l = last_hess(z_last, LF, lam_d[:, N - 1], *p)
+    grads, jacs, hesses = [], [(ca.DM.ones(4), ca.Sparsity.diag(4), [(0, 0)])], []
+    f_value, defects = c_l, [d_l]
+    if N > 1:  # the interior intervals, mapped (N_p = 1: the last interval alone)
+        inner = range(N - 1)
         Z = ca.horzcat(*[W[5 * i : 5 * i + n_inner] for i in inner])
         c_i, grad_i, d_i, jac_i = inner_fg.map(N - 1)(Z, *p)
         h_i = inner_hess.map(N - 1)(Z, LF, lam_d[:, : N - 1], *p)
-    else:  # N_p = 1: the last interval alone
-        c_i, grad_i, d_i, jac_i, h_i = ca.MX(1, 0), ca.MX(0, 1), ca.MX(0, 1), ca.MX(0, 1), ca.MX(0, 1)
-    c_l, grad_l, d_l, jac_l = last_fg(z_last, *p)
-    grad = assemble(
-        (nw, 1),
-        offsets.__getitem__,
-        lambda i: 0,
-        [(grad_i.nz[:], inner_fg.sparsity_out(1), inner), (grad_l.nz[:], last_fg.sparsity_out(1), last)],
-    )
-    jac = assemble(
-        (ng, nw),
-        lambda i: 4 + 4 * i if i >= 0 else 0,
-        lambda i: offsets[i] if i >= 0 else 0,
-        [
-            (ca.DM.ones(4), ca.Sparsity.diag(4), [-1]),  # x_0 - x_meas
-            (jac_i.nz[:], inner_fg.sparsity_out(3), inner),
-            (jac_l.nz[:], last_fg.sparsity_out(3), last),
-        ],
-    )
-    h_l = last_hess(z_last, LF, lam_d[:, N - 1], *p)
-    hess = assemble(
-        (nw, nw),
-        offsets.__getitem__,
-        offsets.__getitem__,
-        [(h_i.nz[:], inner_hess.sparsity_out(0), inner), (h_l.nz[:], last_hess.sparsity_out(0), last)],
-    )
-    f_value, g = ca.sum2(c_i) + c_l, ca.vertcat(W[0:4] - P[0:4], ca.vec(d_i), d_l)
+        grads.append((grad_i.nz[:], inner_fg.sparsity_out(1), [(5 * i, 0) for i in inner]))
+        jacs.append((jac_i.nz[:], inner_fg.sparsity_out(3), [(4 + 4 * i, 5 * i) for i in inner]))
+        hesses.append((h_i.nz[:], inner_hess.sparsity_out(0), [(5 * i, 5 * i) for i in inner]))
+        f_value, defects = ca.sum2(c_i) + c_l, [ca.vec(d_i), d_l]
+    grads.append((grad_l.nz[:], last_fg.sparsity_out(1), [(last, 0)]))
+    jacs.append((jac_l.nz[:], last_fg.sparsity_out(3), [(4 * N, last)]))
+    hesses.append((h_l.nz[:], last_hess.sparsity_out(0), [(last, last)]))
+    g = ca.vertcat(W[0:4] - x_meas, *defects)
+    grad, jac, hess = assemble((nw, 1), grads), assemble((ng, nw), jacs), assemble((nw, nw), hesses)
     opts = dict(function_options or {})
     return {
         "jac_fg": ca.Function(
@@ -422,6 +407,11 @@ def _merge(a: dict, b: Mapping) -> dict:
 
 PARAMETER_SIZE = 19
 """Length of the NLP parameter ``[x_meas (4), theta (8), dt, Q (4), R, w_T]``."""
+
+
+def parameter_parts(P):
+    """``P``'s parts ``x_meas, theta, dt, Q, R, w_T`` (the layout of :func:`nlp_parameter`)."""
+    return P[0:4], P[4:12], P[12], P[13:17], P[17], P[18]
 
 
 def nlp_parameter(x, params: Parameters, dt: float, s: NMPCSettings) -> np.ndarray:
