@@ -25,7 +25,9 @@ Prints one JSON object per configuration and initial angle::
     solver_source, compile_s and compiled (saved configurations: the one-off save per structure),
     pipeline_default (the configuration the pipeline runs), max_state_diff_vs_baseline
     (inf-norm over all states and samples), max_theta_diff_rad, speedup_median
-    (baseline median / median), speedup_range_over_repeats (per-repeat ratios)
+    (baseline median / median), speedup_range_over_repeats (per-repeat ratios), and for the SQP
+    configurations time_split_ms (:func:`time_split_ms`: where a solve's time goes, mean per solve
+    over the pooled loops, by CasADi's own timers)
 
 then one ``{"summary": true, ...}`` object per angle: the fastest configuration and the
 fastest one within ``--accuracy`` rad of the baseline, each with the three targets of
@@ -91,6 +93,10 @@ def configurations() -> dict[str, dict]:
         "sqp_qpoases_warm": dict(sqp, qpsol="qpoases", tol=1e-6, solver_options={"qpsol_options": {"sparse": True}}),
         # OSQP is left out: the exact-Hessian QPs are indefinite, OSQP rejects them
         # ("KKT matrix is not quasidefinite"), ~100 failures per run and a 0.3 rad deviation.
+        # DAQP (a dense active-set solver CasADi 3.8 ships) is for strictly convex QPs; the
+        # exact-Hessian QPs are indefinite. ProxQP is left out: it fails on them too, and its solves
+        # hit the SQP iteration limit (the commit message of this line gives the hand measurement).
+        "sqp_daqp": dict(sqp, qpsol="daqp", tol=1e-6, solver_options={"qpsol_options": {"error_on_fail": False}}),
         "sqp_hpipm": dict(sqp, qpsol="hpipm", tol=1e-6),
         "fatrop": dict(solver="fatrop", expand=True, warm_start=True, tol=1e-8),
         # real-time iteration: one full SQP step per sample (no line search, see NMPCSettings)
@@ -135,18 +141,75 @@ def _use_solvers_of(name: str, settings: NMPCSettings, workdir: str) -> None:
     solver_files._FILES = _FILES.get(name, {})
 
 
-def run(name, overrides, theta0_deg, duration, sample_time, u_max, params, workdir):
-    """One closed loop: (per-solve times in ms, record, statistics, build s, settings, loop wall s).
+SQP_TIMERS = {
+    "qp": "t_wall_QP",
+    "hessian": "t_wall_nlp_hess_l",
+    "jacobian": "t_wall_nlp_jac_fg",
+    "cost_constraints": "t_wall_nlp_fg",
+    "line_search": "t_wall_linesearch",
+}
+"""The parts of an SQP solve (``sqpmethod`` and ``rti``) that CasADi's solver times itself
+(``solver.stats()`` after each solve, wall s): the QPs, the Lagrangian's Hessian, the constraints'
+Jacobian with the cost's gradient, cost and constraints, the line search."""
 
-    ``build_s`` is the controller's construction: a build, or the load of the saved file."""
+
+def _timed_call(problem, split: dict):
+    """``problem.call`` that adds, per solve, its wall time (``call``), the SQP's own timers
+    (:data:`SQP_TIMERS`) and its QP count (``qps``) into ``split``: what a solve spends where."""
+    inner = problem.call
+
+    def call(*args):
+        t0 = time.perf_counter()
+        out = inner(*args)
+        wall = time.perf_counter() - t0
+        st = problem.solver.stats()
+        split["call"] += wall
+        for key, timer in SQP_TIMERS.items():
+            split[key] += float(st.get(timer, 0.0))
+        split["qps"] += int(st.get("n_call_QP", 0))
+        return out
+
+    return call
+
+
+def run(name, overrides, theta0_deg, duration, sample_time, u_max, params, workdir):
+    """One closed loop: (per-solve times in ms, record, statistics, build s, settings, loop wall s,
+    time split).
+
+    ``build_s`` is the controller's construction: a build, or the load of the saved file. The time
+    split (SQP configurations; otherwise None) sums, over the loop's solves, the solver call's wall
+    time and CasADi's own timers of its parts (:func:`_timed_call`), in seconds, and its QPs."""
     settings = replace(NMPCSettings(), **overrides)
     with _quiet_stdout():
         _use_solvers_of(name, settings, workdir)
         t0 = time.perf_counter()
         ctrl = NMPCController(params, u_max, sample_time, settings)  # JIT/builds cached per process
         build_s = time.perf_counter() - t0
-        rec = simulate(ctrl, ODEPlant(params), [0.0, math.radians(theta0_deg), 0.0, 0.0], duration, sample_time)
-    return np.asarray(ctrl._solve_times) * 1e3, rec, ctrl.statistics(), build_s, settings, rec.statistics["wall_time_s"]
+        split = None
+        if settings.solver in ("sqpmethod", "rti"):
+            split = dict.fromkeys(("call", *SQP_TIMERS), 0.0) | {"qps": 0}
+            ctrl.problem.call = _timed_call(ctrl.problem, split)  # the problem is cached: undone below
+        try:
+            rec = simulate(ctrl, ODEPlant(params), [0.0, math.radians(theta0_deg), 0.0, 0.0], duration, sample_time)
+        finally:
+            vars(ctrl.problem).pop("call", None)
+    times = np.asarray(ctrl._solve_times)
+    return times * 1e3, rec, ctrl.statistics(), build_s, settings, rec.statistics["wall_time_s"], split
+
+
+def time_split_ms(splits: list[dict], solve_s: float, solves: int) -> dict:
+    """Mean per solve (ms; ``qps``: QPs per solve) over the pooled loops: the whole ``make_step``
+    (``solve``: ``solve_s`` summed over ``solves``), the solver call in it, the call's parts CasADi
+    times (:data:`SQP_TIMERS`), the rest of the call (``call_rest``: sqpmethod's own work between its
+    timed parts and CasADi's handling of the call's inputs and outputs) and the controller's work
+    outside the call (``outside_call``: warm start, conversions, ``stats()``, bookkeeping)."""
+    total = {k: sum(s[k] for s in splits) for k in splits[0]}
+    out = {"solve": solve_s, **{k: total[k] for k in ("call", *SQP_TIMERS)}}
+    out["call_rest"] = total["call"] - sum(total[k] for k in SQP_TIMERS)
+    out["outside_call"] = solve_s - total["call"]
+    out = {k: v * 1e3 / solves for k, v in out.items()}
+    out["qps"] = total["qps"] / solves
+    return out
 
 
 def main(argv=None) -> int:
@@ -178,12 +241,13 @@ def main(argv=None) -> int:
         first: dict[str, tuple] = {}
         loops = {n: [] for n in names}
         rep_medians = {n: [] for n in names}
+        splits: dict[str, list[dict]] = {}
         for _ in range(repeats):
             for name in names:
                 if name in first and first[name] is None:
                     continue  # did not build
                 try:
-                    times, rec, st, build_s, settings, loop_s = run(
+                    times, rec, st, build_s, settings, loop_s, split = run(
                         name, configs[name], theta0, duration, a.sample_time, a.u_max, params, workdir
                     )
                     first_build_s.setdefault(name, build_s)  # later builds hit the per-process cache
@@ -192,6 +256,8 @@ def main(argv=None) -> int:
                     first[name] = None
                     continue
                 pooled[name].extend(times.tolist())
+                if split is not None:
+                    splits.setdefault(name, []).append(split)
                 loops[name].append(loop_s)
                 rep_medians[name].append(float(np.median(times)))
                 if name not in first:
@@ -229,6 +295,8 @@ def main(argv=None) -> int:
                 "compiled": _SAVED_META[name]["compiled"] if name in SAVED else None,
                 "pipeline_default": name == PIPELINE,
             }
+            if name in splits:
+                row["time_split_ms"] = time_split_ms(splits[name], float(times.sum()) * 1e-3, int(times.size))
             if ref is not None:
                 n = min(len(ref), len(rec.x))
                 row["max_state_diff_vs_baseline"] = float(np.max(np.abs(rec.x[:n] - ref[:n])))

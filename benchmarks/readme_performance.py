@@ -95,8 +95,8 @@ def render(path: Path = RESULTS) -> str:
         "Job = the first build (or load of the saved file) in the process plus one closed loop.",
         "",
         f"| configuration | median ms ({deg} deg) | max ms | speed-up | max theta diff to baseline (rad) "
-        "| job s | solver |",
-        "| --- | --- | --- | --- | --- | --- | --- |",
+        "| failed solves (first loop) | job s | solver |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for c in configs:
         rs = [by.get((c, a)) for a in angles]
@@ -111,6 +111,7 @@ def render(path: Path = RESULTS) -> str:
             f"| {name} | {' / '.join(_fmt(r['median_ms']) for r in rs)} "
             f"| {' / '.join(_fmt(r['max_ms'], 1) for r in rs)} "
             f"| {speed} | {' / '.join(_diff(r['max_theta_diff_rad']) for r in rs)} "
+            f"| {' / '.join(str(r['failures']) for r in rs)} "
             f"| {' / '.join(_fmt(r['job_wall_s']) for r in rs)} | {source} |"
         )
     out.append("")
@@ -136,7 +137,54 @@ def render(path: Path = RESULTS) -> str:
     for e in errors:
         text = e["error"] if len(e["error"]) <= 160 else e["error"][:160] + " ..."
         out.append(f"- {e['config']} ({e['theta0_deg']:g} deg) did not build: {text}")
+    out += _split_table(configs, angles, by, deg)
     return "\n".join(out) + "\n"
+
+
+SPLIT_COLUMNS = (
+    ("solve", "solve"),
+    ("call", "solver call"),
+    ("qp", "QPs"),
+    ("hessian", "Hessian"),
+    ("jacobian", "Jacobian"),
+    ("cost_constraints", "cost and constraints"),
+    ("line_search", "line search"),
+    ("call_rest", "rest of the call"),
+    ("outside_call", "outside the call"),
+)
+"""The columns of the time-split table: keys of a row's ``time_split_ms`` (nmpc_speed.py)."""
+
+
+def _split_table(configs, angles, by, deg) -> list[str]:
+    """Where the SQP configurations' solves spend their time (rows with ``time_split_ms``; none: no
+    table): mean ms per solve, the QPs per solve beside their time."""
+    rows = [c for c in configs if all("time_split_ms" in by.get((c, a), {}) for a in angles)]
+    if not rows:
+        return []
+    out = [
+        "",
+        f"Where a solve's time goes ({deg} deg), mean ms per solve over the pooled loops: the solve "
+        "(`make_step`), the solver call in it, the call's parts by CasADi's own timers (`stats()`: "
+        "the QPs, with their number per solve in brackets; the Lagrangian's Hessian; the Jacobian of "
+        "the constraints with the cost's gradient; cost and constraints; the line search), the rest of "
+        "the call (sqpmethod's own work between those parts, CasADi's handling of the call's inputs and "
+        "outputs) and the controller's work outside the call (warm start, conversions, `stats()`, "
+        "bookkeeping).",
+        "",
+        "| configuration | " + " | ".join(title for _, title in SPLIT_COLUMNS) + " |",
+        "| --- |" + " --- |" * len(SPLIT_COLUMNS),
+    ]
+    for c in rows:
+        ts = [by[(c, a)]["time_split_ms"] for a in angles]
+        name = f"**{c} (pipeline)**" if by[(c, angles[0])]["pipeline_default"] else c
+        cells = []
+        for key, _ in SPLIT_COLUMNS:
+            cell = " / ".join(_fmt(t[key]) for t in ts)
+            if key == "qp":
+                cell += " [" + " / ".join(f"{t['qps']:.2f}" for t in ts) + "]"
+            cells.append(cell)
+        out.append(f"| {name} | " + " | ".join(cells) + " |")
+    return out
 
 
 def _run_line(info: dict, path: Path) -> str:

@@ -436,3 +436,70 @@ def test_cold_run_reads_the_hosts_steal_time_and_times_a_fixed_loop(monkeypatch,
     assert cold.steal_s() == 47.6
     stat.write_text("cpu  1 2 3\n")  # a kernel without the steal column
     assert cold.steal_s() is None
+
+
+def test_the_time_split_sums_every_solve_of_a_closed_loop(monkeypatch, tmp_path):
+    """nmpc_speed.run on a short SQP loop: the QPs it counts are the controller's own SQP iterations
+    (one QP each, summed over every solve, not the last solve's stats), the timed parts fit inside
+    the call and the call inside the solves, and the cached problem gets its own ``call`` back; a
+    configuration that is not SQP has no split."""
+    from hybridbalance.controllers import nmpc, solver_files
+    from hybridbalance.model import Parameters
+
+    monkeypatch.setattr(nmpc, "_CACHE", nmpc._CACHE)  # run() swaps the module's caches: undone after
+    monkeypatch.setattr(solver_files, "_FILES", solver_files._FILES)
+    configs = bench.configurations()
+    times, rec, st, _, _, _, split = bench.run(
+        "sqp_qrqp_warm_tol6", configs["sqp_qrqp_warm_tol6"], 30.0, 0.2, 0.02, 80.0, Parameters(), str(tmp_path)
+    )
+    assert rec.outcome == "completed" and times.size == 10 and st["failures"] == 0
+    assert split["qps"] == st["iterations_total"] > times.size  # more than one iteration per solve somewhere
+    parts = sum(split[k] for k in bench.SQP_TIMERS)
+    assert 0.0 < split["qp"] and 0.0 < parts < split["call"] < times.sum() * 1e-3
+    assert "call" not in vars(nmpc._CACHE[next(iter(nmpc._CACHE))])
+    ms = bench.time_split_ms([split], times.sum() * 1e-3, times.size)
+    assert ms["qps"] == split["qps"] / 10 and abs(ms["solve"] - times.mean()) < 1e-12
+    assert abs(ms["call_rest"] + parts * 100 - ms["call"]) < 1e-12 and ms["outside_call"] > 0.0
+    *_, none = bench.run("ipopt_expand", configs["ipopt_expand"], 30.0, 0.04, 0.02, 80.0, Parameters(), str(tmp_path))
+    assert none is None
+
+
+def test_time_split_ms_pools_loops_into_means_per_solve():
+    zero = dict.fromkeys(bench.SQP_TIMERS, 0.0)
+    a = zero | {"call": 0.010, "qp": 0.006, "hessian": 0.001, "qps": 5}
+    b = zero | {"call": 0.006, "qp": 0.002, "jacobian": 0.001, "qps": 3}
+    ms = bench.time_split_ms([a, b], solve_s=0.020, solves=4)
+    assert ms["solve"] == 5.0 and ms["call"] == 4.0 and ms["qp"] == 2.0 and ms["qps"] == 2.0
+    assert abs(ms["call_rest"] - 1.5) < 1e-12 and abs(ms["outside_call"] - 1.0) < 1e-12
+    assert ms["hessian"] == ms["jacobian"] == 0.25 and ms["line_search"] == 0.0
+
+
+def test_the_solve_time_table_renders_the_time_split(tmp_path):
+    """A synthetic run: the split table has a row per configuration with a split at every angle (the
+    pipeline's marked), QPs per solve in brackets; a run without splits renders no such table."""
+    import json
+
+    rp = load_file("benchmarks/readme_performance.py")
+    rp.REPO = tmp_path
+    info = {"run": True, "command": "python benchmarks/nmpc_speed.py", "date_utc": "2026-12-23 00:00"}
+    info |= {"cpu": "x", "cores": 2, "load_average_1min_at_start": 0.1, "casadi": "3.8.2"}
+    split = {k: 0.125 for k, _ in rp.SPLIT_COLUMNS} | {"solve": 1.0, "qps": 2.5}
+    lines = [info]
+    for theta0 in (45.0, 35.0):
+        for name, sp in ((bench.BASELINE, None), (bench.PIPELINE, split), ("rti", split if theta0 == 45.0 else None)):
+            row = _row(name, 1.0, 0.0) | {"theta0_deg": theta0, "pipeline_default": name == bench.PIPELINE}
+            row |= {"solver_source": "built"} | ({"time_split_ms": sp} if sp else {})
+            lines.append(row)
+    path = tmp_path / "run.jsonl"
+    path.write_text("".join(json.dumps(x) + "\n" for x in lines))
+    out = rp.render(path).splitlines()
+    head = out.index("| configuration | " + " | ".join(t for _, t in rp.SPLIT_COLUMNS) + " |")
+    assert out[head + 2 :] == [
+        f"| **{bench.PIPELINE} (pipeline)** | 1.00 / 1.00 | 0.12 / 0.12 | 0.12 / 0.12 [2.50 / 2.50] | "
+        + " | ".join(["0.12 / 0.12"] * 6)
+        + " |"
+    ]
+    for row in lines[1:]:
+        row.pop("time_split_ms", None)
+    path.write_text("".join(json.dumps(x) + "\n" for x in lines))
+    assert not [x for x in rp.render(path).splitlines() if "Where a solve's time goes" in x]
