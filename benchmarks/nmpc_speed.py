@@ -94,8 +94,9 @@ def configurations() -> dict[str, dict]:
         # OSQP is left out: the exact-Hessian QPs are indefinite, OSQP rejects them
         # ("KKT matrix is not quasidefinite"), ~100 failures per run and a 0.3 rad deviation.
         # DAQP (a dense active-set solver CasADi 3.8 ships) is for strictly convex QPs; the
-        # exact-Hessian QPs are indefinite. ProxQP is left out: it fails on them too, and its solves
-        # hit the SQP iteration limit (the commit message of this line gives the hand measurement).
+        # exact-Hessian QPs are indefinite. ProxQP is left out: it fails on them too, and from 45 deg
+        # its solves hit the SQP iteration limit (the commit message of this line gives the hand
+        # measurement).
         "sqp_daqp": dict(sqp, qpsol="daqp", tol=1e-6, solver_options={"qpsol_options": {"error_on_fail": False}}),
         "sqp_hpipm": dict(sqp, qpsol="hpipm", tol=1e-6),
         "fatrop": dict(solver="fatrop", expand=True, warm_start=True, tol=1e-8),
@@ -145,31 +146,47 @@ SQP_TIMERS = {
     "qp": "t_wall_QP",
     "hessian": "t_wall_nlp_hess_l",
     "jacobian": "t_wall_nlp_jac_fg",
-    "cost_constraints": "t_wall_nlp_fg",
     "line_search": "t_wall_linesearch",
+    "cost_constraints": "t_wall_nlp_fg",
 }
 """The parts of an SQP solve (``sqpmethod`` and ``rti``) that CasADi's solver times itself
 (``solver.stats()`` after each solve, wall s): the QPs, the Lagrangian's Hessian, the constraints'
-Jacobian with the cost's gradient, cost and constraints, the line search."""
+Jacobian with the cost's gradient, the line search, and the evaluations of cost and constraints,
+which ``sqpmethod`` makes inside its line search (its timer encloses them)."""
+
+DISJOINT_PARTS = ("qp", "hessian", "jacobian", "line_search")
+"""The parts of :data:`SQP_TIMERS` that do not overlap: the rest of the call is the call less these."""
 
 
-def _timed_call(problem, split: dict):
-    """``problem.call`` that adds, per solve, its wall time (``call``), the SQP's own timers
-    (:data:`SQP_TIMERS`) and its QP count (``qps``) into ``split``: what a solve spends where."""
-    inner = problem.call
+def _timed_split(ctrl, split: dict):
+    """Make ``ctrl``'s solves add, per solve, the solver call's wall time (``call``), the SQP's own
+    timers (:data:`SQP_TIMERS`) and its QP count (``qps``) into ``split``: what a solve spends
+    where. The call is timed by a wrapper of the (cached, shared) problem's ``call``; the timers are
+    read after ``make_step`` has returned, so reading them adds nothing to the solve times.
+    Returns a function that restores the problem's own ``call``."""
+    problem, inner_call, inner_step = ctrl.problem, ctrl.problem.call, ctrl.make_step
 
     def call(*args):
         t0 = time.perf_counter()
-        out = inner(*args)
-        wall = time.perf_counter() - t0
+        try:
+            return inner_call(*args)
+        finally:
+            split["call"] += time.perf_counter() - t0
+
+    def make_step(t, x):
+        out = inner_step(t, x)
         st = problem.solver.stats()
-        split["call"] += wall
         for key, timer in SQP_TIMERS.items():
+            # CasADi reports a function's timer once the function has been called (RTI never
+            # calls nlp_fg: no line search); a timer missing beside its call count is an error
+            if timer not in st and timer.replace("t_wall_", "n_call_", 1) in st:
+                raise KeyError(f"{timer!r} missing from the solver's stats() beside its call count")
             split[key] += float(st.get(timer, 0.0))
         split["qps"] += int(st.get("n_call_QP", 0))
         return out
 
-    return call
+    problem.call, ctrl.make_step = call, make_step
+    return lambda: vars(problem).pop("call", None)
 
 
 def run(name, overrides, theta0_deg, duration, sample_time, u_max, params, workdir):
@@ -178,21 +195,21 @@ def run(name, overrides, theta0_deg, duration, sample_time, u_max, params, workd
 
     ``build_s`` is the controller's construction: a build, or the load of the saved file. The time
     split (SQP configurations; otherwise None) sums, over the loop's solves, the solver call's wall
-    time and CasADi's own timers of its parts (:func:`_timed_call`), in seconds, and its QPs."""
+    time and CasADi's own timers of its parts (:func:`_timed_split`), in seconds, and its QPs."""
     settings = replace(NMPCSettings(), **overrides)
     with _quiet_stdout():
         _use_solvers_of(name, settings, workdir)
         t0 = time.perf_counter()
         ctrl = NMPCController(params, u_max, sample_time, settings)  # JIT/builds cached per process
         build_s = time.perf_counter() - t0
-        split = None
+        split, restore = None, lambda: None
         if settings.solver in ("sqpmethod", "rti"):
             split = dict.fromkeys(("call", *SQP_TIMERS), 0.0) | {"qps": 0}
-            ctrl.problem.call = _timed_call(ctrl.problem, split)  # the problem is cached: undone below
+            restore = _timed_split(ctrl, split)
         try:
             rec = simulate(ctrl, ODEPlant(params), [0.0, math.radians(theta0_deg), 0.0, 0.0], duration, sample_time)
         finally:
-            vars(ctrl.problem).pop("call", None)
+            restore()
     times = np.asarray(ctrl._solve_times)
     return times * 1e3, rec, ctrl.statistics(), build_s, settings, rec.statistics["wall_time_s"], split
 
@@ -200,12 +217,13 @@ def run(name, overrides, theta0_deg, duration, sample_time, u_max, params, workd
 def time_split_ms(splits: list[dict], solve_s: float, solves: int) -> dict:
     """Mean per solve (ms; ``qps``: QPs per solve) over the pooled loops: the whole ``make_step``
     (``solve``: ``solve_s`` summed over ``solves``), the solver call in it, the call's parts CasADi
-    times (:data:`SQP_TIMERS`), the rest of the call (``call_rest``: sqpmethod's own work between its
-    timed parts and CasADi's handling of the call's inputs and outputs) and the controller's work
-    outside the call (``outside_call``: warm start, conversions, ``stats()``, bookkeeping)."""
+    times (:data:`SQP_TIMERS`), the rest of the call (``call_rest``: the call less the
+    :data:`DISJOINT_PARTS`, i.e. sqpmethod's own work between its timed parts and CasADi's handling
+    of the call's inputs and outputs) and the controller's work outside the call (``outside_call``:
+    warm start, conversions, its ``stats()`` call, bookkeeping)."""
     total = {k: sum(s[k] for s in splits) for k in splits[0]}
     out = {"solve": solve_s, **{k: total[k] for k in ("call", *SQP_TIMERS)}}
-    out["call_rest"] = total["call"] - sum(total[k] for k in SQP_TIMERS)
+    out["call_rest"] = total["call"] - sum(total[k] for k in DISJOINT_PARTS)
     out["outside_call"] = solve_s - total["call"]
     out = {k: v * 1e3 / solves for k, v in out.items()}
     out["qps"] = total["qps"] / solves
@@ -245,7 +263,7 @@ def main(argv=None) -> int:
         for _ in range(repeats):
             for name in names:
                 if name in first and first[name] is None:
-                    continue  # did not build
+                    continue  # did not build, or its closed loop did not complete
                 try:
                     times, rec, st, build_s, settings, loop_s, split = run(
                         name, configs[name], theta0, duration, a.sample_time, a.u_max, params, workdir
@@ -253,6 +271,11 @@ def main(argv=None) -> int:
                     first_build_s.setdefault(name, build_s)  # later builds hit the per-process cache
                 except Exception as exc:  # a configuration that does not build is a result too
                     print(json.dumps({"config": name, "theta0_deg": theta0, "error": _reason(exc)}), flush=True)
+                    first[name] = None
+                    continue
+                if rec.outcome != "completed":  # a loop cut short is no row: its times would not compare
+                    error = f"closed loop {rec.outcome}: {rec.failure_reason}"[:300]
+                    print(json.dumps({"config": name, "theta0_deg": theta0, "error": error}), flush=True)
                     first[name] = None
                     continue
                 pooled[name].extend(times.tolist())
@@ -295,6 +318,8 @@ def main(argv=None) -> int:
                 "compiled": _SAVED_META[name]["compiled"] if name in SAVED else None,
                 "pipeline_default": name == PIPELINE,
             }
+            if st["failures"]:
+                row["statuses"] = st["statuses"]  # the first loop's solver statuses: why its solves failed
             if name in splits:
                 row["time_split_ms"] = time_split_ms(splits[name], float(times.sum()) * 1e-3, int(times.size))
             if ref is not None:

@@ -79,6 +79,11 @@ def _speed(r: dict) -> str:
     return f"{r['speedup_median']:.1f} [{lo:.1f}-{hi:.1f}]"
 
 
+def _label(row: dict) -> str:
+    """A configuration's name in the solve-time tables, the pipeline's in bold."""
+    return f"**{row['config']} (pipeline)**" if row["pipeline_default"] else row["config"]
+
+
 def _diff(x: float) -> str:
     return "0" if x == 0 else f"{x:.1e}"
 
@@ -102,7 +107,7 @@ def render(path: Path = RESULTS) -> str:
         rs = [by.get((c, a)) for a in angles]
         if any(r is None for r in rs):
             continue
-        name = f"**{c} (pipeline)**" if rs[0]["pipeline_default"] else c
+        name = _label(rs[0])
         speed = " / ".join(_speed(r) for r in rs)
         source = rs[0]["solver_source"].replace("file ", "file, ") if rs[0].get("solver_source") else ""
         if rs[0].get("compile_s") is not None:
@@ -137,6 +142,12 @@ def render(path: Path = RESULTS) -> str:
     for e in errors:
         text = e["error"] if len(e["error"]) <= 160 else e["error"][:160] + " ..."
         out.append(f"- {e['config']} ({e['theta0_deg']:g} deg) did not build: {text}")
+    for c in configs:
+        rs = [by[(c, a)] for a in angles if "statuses" in by.get((c, a), {})]
+        if rs:
+            degs = " / ".join(f"{r['theta0_deg']:g}" for r in rs)
+            counts = " / ".join(", ".join(f"{k} {v}" for k, v in sorted(r["statuses"].items())) for r in rs)
+            out.append(f"- {c} ({degs} deg), the first loop's solve statuses (it had failed solves): {counts}.")
     out += _split_table(configs, angles, by, deg)
     return "\n".join(out) + "\n"
 
@@ -147,8 +158,8 @@ SPLIT_COLUMNS = (
     ("qp", "QPs"),
     ("hessian", "Hessian"),
     ("jacobian", "Jacobian"),
-    ("cost_constraints", "cost and constraints"),
     ("line_search", "line search"),
+    ("cost_constraints", "of which cost and constraints"),
     ("call_rest", "rest of the call"),
     ("outside_call", "outside the call"),
 )
@@ -166,17 +177,18 @@ def _split_table(configs, angles, by, deg) -> list[str]:
         f"Where a solve's time goes ({deg} deg), mean ms per solve over the pooled loops: the solve "
         "(`make_step`), the solver call in it, the call's parts by CasADi's own timers (`stats()`: "
         "the QPs, with their number per solve in brackets; the Lagrangian's Hessian; the Jacobian of "
-        "the constraints with the cost's gradient; cost and constraints; the line search), the rest of "
-        "the call (sqpmethod's own work between those parts, CasADi's handling of the call's inputs and "
-        "outputs) and the controller's work outside the call (warm start, conversions, `stats()`, "
-        "bookkeeping).",
+        "the constraints with the cost's gradient; the line search, and the evaluations of cost and "
+        "constraints within it), the rest of the call (sqpmethod's own work between those parts, "
+        "CasADi's handling of the call's inputs and outputs) and the controller's work outside the call "
+        "(warm start, conversions, its `stats()` call, bookkeeping). The benchmark reads the timers "
+        "after each solve, outside the solve's time.",
         "",
         "| configuration | " + " | ".join(title for _, title in SPLIT_COLUMNS) + " |",
         "| --- |" + " --- |" * len(SPLIT_COLUMNS),
     ]
     for c in rows:
         ts = [by[(c, a)]["time_split_ms"] for a in angles]
-        name = f"**{c} (pipeline)**" if by[(c, angles[0])]["pipeline_default"] else c
+        name = _label(by[(c, angles[0])])
         cells = []
         for key, _ in SPLIT_COLUMNS:
             cell = " / ".join(_fmt(t[key]) for t in ts)

@@ -454,29 +454,46 @@ def test_the_time_split_sums_every_solve_of_a_closed_loop(monkeypatch, tmp_path)
     )
     assert rec.outcome == "completed" and times.size == 10 and st["failures"] == 0
     assert split["qps"] == st["iterations_total"] > times.size  # more than one iteration per solve somewhere
-    parts = sum(split[k] for k in bench.SQP_TIMERS)
+    parts = sum(split[k] for k in bench.DISJOINT_PARTS)
     assert 0.0 < split["qp"] and 0.0 < parts < split["call"] < times.sum() * 1e-3
-    assert "call" not in vars(nmpc._CACHE[next(iter(nmpc._CACHE))])
+    assert 0.0 < split["cost_constraints"] <= split["line_search"]  # evaluated inside the line search
+    assert all(split[k] > 0.0 for k in bench.SQP_TIMERS)  # every timer found: none renamed by CasADi
+    (problem,) = nmpc._CACHE.values()
+    assert "call" not in vars(problem)
     ms = bench.time_split_ms([split], times.sum() * 1e-3, times.size)
     assert ms["qps"] == split["qps"] / 10 and abs(ms["solve"] - times.mean()) < 1e-12
     assert abs(ms["call_rest"] + parts * 100 - ms["call"]) < 1e-12 and ms["outside_call"] > 0.0
     *_, none = bench.run("ipopt_expand", configs["ipopt_expand"], 30.0, 0.04, 0.02, 80.0, Parameters(), str(tmp_path))
     assert none is None
+    # real-time iteration: one QP per solve, no line search (CasADi then reports no nlp_fg timer)
+    times, rec, st, *_, rti = bench.run("rti_qrqp", configs["rti_qrqp"], 30.0, 0.1, 0.02, 80.0, Parameters(), "")
+    assert rec.outcome == "completed" and rti["qps"] == st["iterations_total"] == times.size == 5
+    assert rti["line_search"] == rti["cost_constraints"] == 0.0 < rti["qp"]
+
+    def crash(*args):
+        raise RuntimeError("plant")
+
+    monkeypatch.setattr(bench, "simulate", crash)  # a loop that raises still gives the problem its call back
+    with pytest.raises(RuntimeError, match="plant"):
+        bench.run("sqp_qrqp_warm_tol6", configs["sqp_qrqp_warm_tol6"], 30.0, 0.2, 0.02, 80.0, Parameters(), "")
+    assert "call" not in vars(problem) and problem.call.__func__ is type(problem).call
 
 
 def test_time_split_ms_pools_loops_into_means_per_solve():
+    """The rest of the call leaves out cost and constraints: they are inside the line search."""
     zero = dict.fromkeys(bench.SQP_TIMERS, 0.0)
-    a = zero | {"call": 0.010, "qp": 0.006, "hessian": 0.001, "qps": 5}
+    a = zero | {"call": 0.010, "qp": 0.006, "hessian": 0.001, "line_search": 0.002, "cost_constraints": 0.001}
     b = zero | {"call": 0.006, "qp": 0.002, "jacobian": 0.001, "qps": 3}
-    ms = bench.time_split_ms([a, b], solve_s=0.020, solves=4)
+    ms = bench.time_split_ms([a | {"qps": 5}, b], solve_s=0.020, solves=4)
     assert ms["solve"] == 5.0 and ms["call"] == 4.0 and ms["qp"] == 2.0 and ms["qps"] == 2.0
-    assert abs(ms["call_rest"] - 1.5) < 1e-12 and abs(ms["outside_call"] - 1.0) < 1e-12
-    assert ms["hessian"] == ms["jacobian"] == 0.25 and ms["line_search"] == 0.0
+    assert abs(ms["call_rest"] - 1.0) < 1e-12 and abs(ms["outside_call"] - 1.0) < 1e-12
+    assert ms["hessian"] == ms["jacobian"] == 0.25 and ms["line_search"] == 0.5 and ms["cost_constraints"] == 0.25
 
 
 def test_the_solve_time_table_renders_the_time_split(tmp_path):
     """A synthetic run: the split table has a row per configuration with a split at every angle (the
-    pipeline's marked), QPs per solve in brackets; a run without splits renders no such table."""
+    pipeline's marked), QPs per solve in brackets; a row with solve statuses (failed solves) gets a
+    line with them; a run without splits renders no such table."""
     import json
 
     rp = load_file("benchmarks/readme_performance.py")
@@ -489,6 +506,8 @@ def test_the_solve_time_table_renders_the_time_split(tmp_path):
         for name, sp in ((bench.BASELINE, None), (bench.PIPELINE, split), ("rti", split if theta0 == 45.0 else None)):
             row = _row(name, 1.0, 0.0) | {"theta0_deg": theta0, "pipeline_default": name == bench.PIPELINE}
             row |= {"solver_source": "built"} | ({"time_split_ms": sp} if sp else {})
+            if name == "rti":
+                row["statuses"] = {"Solve_Succeeded": 150, "Maximum_Iterations_Exceeded": 50}
             lines.append(row)
     path = tmp_path / "run.jsonl"
     path.write_text("".join(json.dumps(x) + "\n" for x in lines))
@@ -499,7 +518,33 @@ def test_the_solve_time_table_renders_the_time_split(tmp_path):
         + " | ".join(["0.12 / 0.12"] * 6)
         + " |"
     ]
+    assert [x for x in out if "solve statuses" in x] == [
+        "- rti (45 / 35 deg), the first loop's solve statuses (it had failed solves): "
+        "Maximum_Iterations_Exceeded 50, Solve_Succeeded 150 / Maximum_Iterations_Exceeded 50, Solve_Succeeded 150."
+    ]
     for row in lines[1:]:
         row.pop("time_split_ms", None)
     path.write_text("".join(json.dumps(x) + "\n" for x in lines))
     assert not [x for x in rp.render(path).splitlines() if "Where a solve's time goes" in x]
+
+
+def test_a_closed_loop_that_does_not_complete_is_an_error_line_not_a_row(monkeypatch, capsys):
+    """nmpc_speed.main: a configuration whose loop fails (a controller that raised, say) prints the
+    outcome and reason as its error and no row, so its few solve times never enter a table."""
+    import json
+    import types
+
+    import numpy as np
+
+    rec = types.SimpleNamespace(outcome="failed", failure_reason="controller raised KeyError: 't'")
+
+    def short_loop(name, overrides, *args):
+        return np.array([1.0]), rec, {}, 0.0, None, 0.0, None
+
+    monkeypatch.setattr(bench, "run", short_loop)
+    assert bench.main(["--quick", "--only", "rti_qrqp"]) == 0
+    lines = [json.loads(x) for x in capsys.readouterr().out.splitlines()]
+    errors = [x for x in lines if "error" in x]
+    assert [x["config"] for x in errors] == [bench.BASELINE, "rti_qrqp"]
+    assert errors[1]["error"] == "closed loop failed: controller raised KeyError: 't'"
+    assert not [x for x in lines if "median_ms" in x]
