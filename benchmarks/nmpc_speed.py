@@ -162,8 +162,9 @@ def _timed_split(ctrl, split: dict):
     """Make ``ctrl``'s solves add, per solve, the solver call's wall time (``call``), the SQP's own
     timers (:data:`SQP_TIMERS`) and its QP count (``qps``) into ``split``: what a solve spends
     where. The call is timed by a wrapper of the (cached, shared) problem's ``call``; the timers are
-    read after ``make_step`` has returned, so reading them adds nothing to the solve times.
-    Returns a function that restores the problem's own ``call``."""
+    read after ``make_step`` has returned, so reading them adds nothing to the solve times; a step
+    whose solver call raised (the controller records it and falls back) adds its call time only.
+    Returns a function that restores the problem's own ``call`` and the controller's ``make_step``."""
     problem, inner_call, inner_step = ctrl.problem, ctrl.problem.call, ctrl.make_step
 
     def call(*args):
@@ -175,18 +176,22 @@ def _timed_split(ctrl, split: dict):
 
     def make_step(t, x):
         out = inner_step(t, x)
+        if out[1].status.startswith("exception"):
+            return out  # no statistics of this solve: the controller counted 0 iterations too
         st = problem.solver.stats()
         for key, timer in SQP_TIMERS.items():
-            # CasADi reports a function's timer once the function has been called (RTI never
-            # calls nlp_fg: no line search); a timer missing beside its call count is an error
-            if timer not in st and timer.replace("t_wall_", "n_call_", 1) in st:
-                raise KeyError(f"{timer!r} missing from the solver's stats() beside its call count")
+            # RTI (max_iter_ls 0) has no nlp_fg, so stats() has no timer of it; a timer renamed by
+            # CasADi would read as 0 here, which tests/test_benchmarks.py rules out
             split[key] += float(st.get(timer, 0.0))
-        split["qps"] += int(st.get("n_call_QP", 0))
+        split["qps"] += int(st["n_call_QP"])
         return out
 
+    def restore():
+        vars(problem).pop("call", None)
+        vars(ctrl).pop("make_step", None)
+
     problem.call, ctrl.make_step = call, make_step
-    return lambda: vars(problem).pop("call", None)
+    return restore
 
 
 def run(name, overrides, theta0_deg, duration, sample_time, u_max, params, workdir):

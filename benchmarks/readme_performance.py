@@ -141,7 +141,9 @@ def render(path: Path = RESULTS) -> str:
         )
     for e in errors:
         text = e["error"] if len(e["error"]) <= 160 else e["error"][:160] + " ..."
-        out.append(f"- {e['config']} ({e['theta0_deg']:g} deg) did not build: {text}")
+        # nmpc_speed.py's errors: a build that raised, or a closed loop that did not complete
+        what = "did not complete its closed loop" if text.startswith("closed loop ") else "did not build"
+        out.append(f"- {e['config']} ({e['theta0_deg']:g} deg) {what}: {text}")
     for c in configs:
         rs = [by[(c, a)] for a in angles if "statuses" in by.get((c, a), {})]
         if rs:

@@ -528,23 +528,50 @@ def test_the_solve_time_table_renders_the_time_split(tmp_path):
     assert not [x for x in rp.render(path).splitlines() if "Where a solve's time goes" in x]
 
 
-def test_a_closed_loop_that_does_not_complete_is_an_error_line_not_a_row(monkeypatch, capsys):
-    """nmpc_speed.main: a configuration whose loop fails (a controller that raised, say) prints the
-    outcome and reason as its error and no row, so its few solve times never enter a table."""
+def test_a_closed_loop_that_does_not_complete_is_an_error_line_not_a_row(monkeypatch, capsys, tmp_path):
+    """nmpc_speed.main with stand-in loops: a configuration whose loop fails (a controller that
+    raised, say) prints the outcome and reason as its error, gets no row and is not run again in
+    later repeats; the baseline, whose loops complete, gets its row; the README renders the error as
+    a loop that did not complete, not as a build that failed."""
     import json
     import types
+    from dataclasses import replace
 
     import numpy as np
 
-    rec = types.SimpleNamespace(outcome="failed", failure_reason="controller raised KeyError: 't'")
+    from hybridbalance.controllers.nmpc import NMPCSettings
 
-    def short_loop(name, overrides, *args):
-        return np.array([1.0]), rec, {}, 0.0, None, 0.0, None
+    calls = []
 
-    monkeypatch.setattr(bench, "run", short_loop)
-    assert bench.main(["--quick", "--only", "rti_qrqp"]) == 0
+    def stand_in(name, overrides, *args):
+        calls.append(name)
+        ok = name == bench.BASELINE
+        rec = types.SimpleNamespace(
+            outcome="completed" if ok else "failed",
+            failure_reason="" if ok else "controller raised KeyError: 't'",
+            x=np.zeros((3, 4)),
+            t=np.array([0.0, 0.02, 0.04]),
+        )
+        st = {"iterations_total": 2, "failures": 0, "solver_source": "built", "statuses": {}}
+        return np.array([1.0, 2.0]), rec, st, 0.0, replace(NMPCSettings(), **overrides), 0.1, None
+
+    monkeypatch.setattr(bench, "run", stand_in)
+    assert bench.main(["--quick", "--repeats", "2", "--only", "rti_qrqp"]) == 0
+    assert calls == [bench.BASELINE, "rti_qrqp", bench.BASELINE]
     lines = [json.loads(x) for x in capsys.readouterr().out.splitlines()]
     errors = [x for x in lines if "error" in x]
-    assert [x["config"] for x in errors] == [bench.BASELINE, "rti_qrqp"]
-    assert errors[1]["error"] == "closed loop failed: controller raised KeyError: 't'"
-    assert not [x for x in lines if "median_ms" in x]
+    reason = "closed loop failed: controller raised KeyError: 't'"
+    assert [(x["config"], x["error"]) for x in errors] == [("rti_qrqp", reason)]
+    assert [x["config"] for x in lines if "median_ms" in x] == [bench.BASELINE]
+    row = next(x for x in lines if "median_ms" in x)
+    assert row["solves"] == 4 and row["repeats"] == 2
+    rp = load_file("benchmarks/readme_performance.py")
+    rp.REPO = tmp_path
+    built = {"config": "sqp_hpipm", "theta0_deg": 45.0, "error": "RuntimeError: Assertion failed"}
+    path = tmp_path / "run.jsonl"
+    path.write_text("".join(json.dumps(x) + "\n" for x in [*lines, built]))
+    out = [x for x in rp.render(path).splitlines() if x.startswith(("- rti_qrqp", "- sqp_hpipm"))]
+    assert out == [
+        "- rti_qrqp (45 deg) did not complete its closed loop: closed loop failed: controller raised KeyError: 't'",
+        "- sqp_hpipm (45 deg) did not build: RuntimeError: Assertion failed",
+    ]
