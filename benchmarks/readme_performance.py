@@ -84,6 +84,16 @@ def _label(row: dict) -> str:
     return f"**{row['config']} (pipeline)**" if row["pipeline_default"] else row["config"]
 
 
+def _angles(rs: list[dict]) -> str:
+    """The rows' initial angles, 'a / b'."""
+    return " / ".join(f"{r['theta0_deg']:g}" for r in rs)
+
+
+def _status_counts(rs: list[dict]) -> str:
+    """The rows' solve statuses with their counts, sorted by status, one group per row ('/')."""
+    return " / ".join(", ".join(f"{k} {v}" for k, v in sorted(r["statuses"].items())) for r in rs)
+
+
 def _diff(x: float) -> str:
     return "0" if x == 0 else f"{x:.1e}"
 
@@ -147,8 +157,8 @@ def render(path: Path = RESULTS) -> str:
     for c in configs:
         rs = [by[(c, a)] for a in angles if "statuses" in by.get((c, a), {})]
         if rs:
-            degs = " / ".join(f"{r['theta0_deg']:g}" for r in rs)
-            counts = " / ".join(", ".join(f"{k} {v}" for k, v in sorted(r["statuses"].items())) for r in rs)
+            degs = _angles(rs)
+            counts = _status_counts(rs)
             out.append(f"- {c} ({degs} deg), the first loop's solve statuses (it had failed solves): {counts}.")
     out += _split_table(configs, angles, by, deg)
     return "\n".join(out) + "\n"
@@ -249,7 +259,7 @@ def render_structure(path: Path = STRUCTURE_RESULTS) -> str:
         if rs:
             ts = [r["time_split_ms"] for r in rs]
             evals = [sum(v for k, v in t.items() if k.startswith("eval_")) for t in ts]
-            degs = " / ".join(f"{r['theta0_deg']:g}" for r in rs)
+            degs = _angles(rs)
             built = " / ".join(f"{r['build_s']:.1f}" for r in rs)
             out.append(
                 f"- {c} ({degs} deg), fatrop's own timers, mean ms per "
@@ -261,8 +271,8 @@ def render_structure(path: Path = STRUCTURE_RESULTS) -> str:
     for c in configs:
         rs = [by[(c, a)] for a in angles if (c, a) in by and "statuses" in by[(c, a)]]
         if rs:
-            degs = " / ".join(f"{r['theta0_deg']:g}" for r in rs)
-            counts = " / ".join(", ".join(f"{k} {v}" for k, v in sorted(r["statuses"].items())) for r in rs)
+            degs = _angles(rs)
+            counts = _status_counts(rs)
             line = f"- {c} ({degs} deg), the controller's solve statuses: {counts}"
             if all("calls_returned" in r for r in rs):
                 line += "; solver calls returned: " + " / ".join(str(r["calls_returned"]) for r in rs)

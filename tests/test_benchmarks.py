@@ -53,6 +53,19 @@ def test_gauss_newton_sqp_reaches_the_exact_hessian_optimum_of_the_controllers_n
     np.testing.assert_allclose(u_g, u_e, atol=1e-4)
 
 
+def _run_info(command: str, date_utc: str) -> dict:
+    """A benchmark run's first line, as the benchmarks print it, for synthetic runs."""
+    return {
+        "run": True,
+        "command": command,
+        "date_utc": date_utc,
+        "cpu": "x",
+        "cores": 2,
+        "load_average_1min_at_start": 0.1,
+        "casadi": "3.8.2",
+    }
+
+
 def _row(name, median, theta_diff, max_ms=5.0, failures=0, base=10.0, job=1.0):
     return {
         "config": name,
@@ -187,8 +200,7 @@ def test_the_structure_table_renders_fatrops_own_timers(tmp_path):
 
     readme = load_file("benchmarks/readme_performance.py")
     readme.REPO = tmp_path
-    info = {"run": True, "command": "python benchmarks/nmpc_structure.py", "date_utc": "2026-12-20 00:00"}
-    info |= {"cpu": "x", "cores": 2, "load_average_1min_at_start": 0.1, "casadi": "3.8.2"}
+    info = _run_info("python benchmarks/nmpc_structure.py", "2026-12-20 00:00")
     split = {"compute_sd_time": 2.0, "time_total": 5.0, "eval_hess_time": 1.0, "eval_jac_time": 0.5}
     split |= {"eval_grad_time": 0.25, "eval_cv_time": 0.125, "eval_obj_time": 0.0625}
     base = {"max_ms": 9.0, "iterations": 10, "failures": 0, "outcome": "completed", "max_theta_diff_rad": 1e-9}
@@ -217,8 +229,7 @@ def test_the_structure_table_renders_the_solve_statuses_and_the_stats_error(tmp_
 
     readme = load_file("benchmarks/readme_performance.py")
     readme.REPO = tmp_path
-    info = {"run": True, "command": "python benchmarks/nmpc_structure.py", "date_utc": "2026-12-20 00:00"}
-    info |= {"cpu": "x", "cores": 2, "load_average_1min_at_start": 0.1, "casadi": "3.8.2"}
+    info = _run_info("python benchmarks/nmpc_structure.py", "2026-12-20 00:00")
     base = {"max_ms": 9.0, "iterations": 10, "failures": 2, "outcome": "completed", "max_theta_diff_rad": 0.3}
     lines = [info]
     for theta0, statuses in ((45.0, {"b_status": 1, "a_status": 2}), (35.0, {"a_status": 3})):
@@ -383,8 +394,7 @@ def test_the_cold_run_table_sums_the_scripts_below_the_top(tmp_path):
 
     rp = load_file("benchmarks/readme_performance.py")
     rp.REPO = tmp_path
-    info = {"run": True, "command": "python benchmarks/cold_run.py", "date_utc": "2026-12-20 00:00"}
-    info |= {"cpu": "x", "cores": 2, "load_average_1min_at_start": 0.1, "casadi": "3.8.2"}
+    info = _run_info("python benchmarks/cold_run.py", "2026-12-20 00:00")
     o = {"n": 3, "median": 1.5, "p90": 2.0, "sum_s": 0.5}
     run = {"commit": "abc", "cores": 2, "targets": [], "wall_s": 10.0, "cpu_main_s": 1.0, "cpu_children_s": 15.0}
     run |= {"jobs": 4, "jobs_traced": 4, "cpu_jobs_s": 14.0, "first_job_after_s": 1.0}
@@ -498,8 +508,7 @@ def test_the_solve_time_table_renders_the_time_split(tmp_path):
 
     rp = load_file("benchmarks/readme_performance.py")
     rp.REPO = tmp_path
-    info = {"run": True, "command": "python benchmarks/nmpc_speed.py", "date_utc": "2026-12-23 00:00"}
-    info |= {"cpu": "x", "cores": 2, "load_average_1min_at_start": 0.1, "casadi": "3.8.2"}
+    info = _run_info("python benchmarks/nmpc_speed.py", "2026-12-23 00:00")
     split = {k: 0.125 for k, _ in rp.SPLIT_COLUMNS} | {"solve": 1.0, "qps": 2.5}
     lines = [info]
     for theta0 in (45.0, 35.0):
