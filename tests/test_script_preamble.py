@@ -275,3 +275,81 @@ def test_pinned_snakemake_has_the_form_the_patch_replaces():
     """apply() accepts the pinned Snakemake's generate_preamble (the pipeline tests check that no
     job of a real run imports Snakemake: test_reruns.py)."""
     assert script_preamble.apply(_copy_of_script_class()), "the pinned Snakemake's generate_preamble changed form"
+
+
+# --- the job's exit (hybridbalance_job.freeze_at_exit) ---------------------------------------
+
+_RULES = str(REPO / "workflow" / "rules")
+_CYCLE = """
+class Holder:
+    pass
+holder = Holder()
+holder.itself = holder  # a reference cycle: only the cyclic collector frees it
+holder.file = open({path!r}, "w")
+holder.file.write("in a cycle")
+plain = open({plain!r}, "w")
+plain.write("plain")
+"""
+
+
+def _exit_script(tmp_path, head, body=""):
+    """Run ``head`` + a module-level file in a reference cycle + a plain open file + ``body``;
+    returns the process and what the two files hold after it exited."""
+    cycle, plain = tmp_path / "cycle.txt", tmp_path / "plain.txt"
+    script = tmp_path / "job.py"
+    files = _CYCLE.format(path=str(cycle), plain=str(plain))
+    script.write_text(f"import sys\nsys.path.insert(0, {_RULES!r})\n{head}\n{files}{body}")
+    done = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, cwd=tmp_path)
+    return done, cycle.read_text(), plain.read_text()
+
+
+def test_a_frozen_exit_keeps_every_files_data(tmp_path):
+    done, cycle, plain = _exit_script(tmp_path, "import hybridbalance_job\nhybridbalance_job.freeze_at_exit()")
+    assert done.returncode == 0, done.stderr
+    assert (cycle, plain) == ("in a cycle", "plain")
+
+
+def test_freezing_without_the_flush_would_lose_a_cycles_buffer(tmp_path):
+    # why flush_and_freeze flushes first: a frozen cycle is never freed, so its file never writes
+    done, cycle, plain = _exit_script(tmp_path, "import atexit, gc\natexit.register(gc.freeze)")
+    assert done.returncode == 0, done.stderr
+    assert (cycle, plain) == ("", "plain")
+
+
+@pytest.mark.parametrize(("body", "status"), [("raise RuntimeError('job failed')", 1), ("sys.exit(3)", 3)])
+def test_a_frozen_exit_keeps_the_jobs_exit_status(tmp_path, body, status):
+    done, cycle, _ = _exit_script(tmp_path, "import hybridbalance_job\nhybridbalance_job.freeze_at_exit()", body)
+    assert done.returncode == status
+    assert cycle == "in a cycle"
+    assert ("RuntimeError: job failed" in done.stderr) == (status == 1)
+
+
+def test_a_file_that_cannot_flush_leaves_the_exit_to_the_interpreter(tmp_path):
+    body = """
+import gc, io
+import hybridbalance_job
+class Refusing(io.RawIOBase):
+    def writable(self):
+        return True
+    def write(self, b):
+        raise OSError("disk full")
+bad = io.BufferedWriter(Refusing())
+bad.write(b"x")
+print(hybridbalance_job.flush_and_freeze(), gc.get_freeze_count())
+bad.close = lambda: None  # its dealloc's error is not this test's
+"""
+    done, _, _ = _exit_script(tmp_path, "", body)
+    assert done.stdout.split() == ["False", "0"], done.stderr
+
+
+def test_the_patched_preamble_freezes_the_jobs_exit(tmp_path):
+    preamble = _patched_class().generate_preamble(**_job_arguments(tmp_path))
+    assert preamble.index(script_preamble.EXIT) < preamble.index(script_preamble.LOAD)
+    script = tmp_path / "job.py"
+    check = "print('hybridbalance_job' in globals(), gc.get_freeze_count())"
+    script.write_text(f"{preamble}\nimport atexit, gc\n{check}\natexit._run_exitfuncs()\n{check}\n")
+    done = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    before, after = (line.split() for line in done.stdout.splitlines())
+    assert before == ["False", "0"]  # no name added to the script's globals, nothing frozen yet
+    assert after[0] == "False" and int(after[1]) > 0

@@ -7,11 +7,16 @@ holds the same values in plain Python: :class:`Names` for the named lists (``inp
 name as attribute or key, a name given a list as a list), and the scalars as they are. It imports
 nothing, so a job pays only for its own imports. (The module's name is long so that no script's
 own module shadows it on the job's path.)
+
+The preamble also calls :func:`freeze_at_exit`: a job's interpreter, at exit, tears down every
+module it imported, and its cyclic garbage collector examines the whole heap again on the way
+(about 0.2 s for a job that imported matplotlib or pandas; the README's "Measured performance"
+has the runs). Every job's slot waits for it.
 """
 
 from __future__ import annotations
 
-__all__ = ["Names", "Job"]
+__all__ = ["Names", "Job", "freeze_at_exit"]
 
 
 class Names(list):
@@ -71,3 +76,34 @@ class Job:
         self.rule = rule
         self.bench_iteration = bench_iteration
         self.scriptdir = scriptdir
+
+
+def freeze_at_exit() -> None:
+    """Run :func:`flush_and_freeze` after every other ``atexit`` handler (call it before any
+    other is registered: they run last to first)."""
+    import atexit
+
+    atexit.register(flush_and_freeze)
+
+
+def flush_and_freeze() -> bool:
+    """Flush every open file, then ``gc.freeze()`` every live object; True if it froze.
+
+    Frozen objects are out of the cyclic collector's reach, so the interpreter's teardown frees
+    them by reference counts alone and does not examine them again. What the collector would
+    still have done is free objects in reference cycles, and a file in one would then have
+    written its buffer; so first every open file (every ``io`` object the collector tracks) is
+    flushed. If a flush raises, nothing is frozen and the exit is the interpreter's own (which
+    reports the error when it frees that file). Exit status, ``atexit`` handlers, threads and the
+    standard streams' flush are the interpreter's as before."""
+    import _io
+    import gc
+
+    for obj in gc.get_objects():
+        if isinstance(obj, _io._IOBase) and not obj.closed:
+            try:
+                obj.flush()
+            except Exception:
+                return False
+    gc.freeze()
+    return True

@@ -16,7 +16,9 @@ the wrapper replaces the pickled ``Snakemake`` object and the two imports after 
 Snakemake stores them; params, wildcards, resources, threads, config, rule, bench_iteration and
 scriptdir as they are), with this directory on the job's path so that ``hybridbalance_job`` (which
 imports nothing) is found. The rest of the preamble (the search path, a ``shell_exec`` resource,
-the ``__file__`` override) stays Snakemake's. What a script reads from ``snakemake`` is the same
+the ``__file__`` override) stays Snakemake's. Before the job's load the patched preamble calls
+``hybridbalance_job.freeze_at_exit`` (:data:`EXIT`): the job's interpreter exits without its
+collector's passes over the heap. What a script reads from ``snakemake`` is the same
 (``tests/test_script_preamble.py`` compares every name and position with Snakemake's object).
 
 Snakemake's own preamble is kept, unchanged, for a job with a param that Snakemake converts before
@@ -43,7 +45,7 @@ import sys
 
 from hybridbalance_job import Job, Names
 
-__all__ = ["apply", "plain_job", "splice", "PATCHED", "LOAD", "ANCHOR", "TAIL", "CONVERTED_PARAMS"]
+__all__ = ["apply", "plain_job", "splice", "PATCHED", "LOAD", "ANCHOR", "TAIL", "EXIT", "CONVERTED_PARAMS"]
 
 PATCHED = "_hybridbalance_plain_job"
 LOAD = "snakemake = pickle.loads("
@@ -53,6 +55,9 @@ ANCHOR = "import pickle;" + LOAD
 TAIL = ");from snakemake.logging import logger;from snakemake.iocontainers import Snakemake;"
 """...and what follows the pickle in it. The pickle's bytes may contain this text too (a string
 in the config), so :func:`splice` takes the first occurrence that closes a whole bytes literal."""
+EXIT = "__import__('hybridbalance_job').freeze_at_exit();"
+"""Before the job's load: the job's exit without the collector's passes over its heap
+(:func:`hybridbalance_job.freeze_at_exit`; no name is added to the script's globals)."""
 CONVERTED_PARAMS = {
     "pandas": ("DataFrame", "Series"),
     "numpy": ("ndarray",),
@@ -120,7 +125,8 @@ def splice(preamble: str, job: Job) -> str | None:
     if end < 0:
         return None
     blob = pickle.dumps(job, protocol=4)  # Snakemake pickled the same values before this
-    return f"{preamble[:start]}sys.path.append({HERE!r});{LOAD}{blob!r});{preamble[end + len(TAIL) :]}"
+    prefix = f"sys.path.append({HERE!r});{EXIT}"
+    return f"{preamble[:start]}{prefix}{LOAD}{blob!r});{preamble[end + len(TAIL) :]}"
 
 
 def apply(script_class=None) -> bool:
