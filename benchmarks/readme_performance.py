@@ -1,5 +1,6 @@
 """Regenerate the README's benchmark tables from runs of ``benchmarks/nmpc_speed.py``,
-``benchmarks/nmpc_structure.py``, ``benchmarks/job_imports.py`` and ``benchmarks/cold_run.py``.
+``benchmarks/nmpc_structure.py``, ``benchmarks/job_imports.py``, ``benchmarks/job_exit.py`` and
+``benchmarks/cold_run.py``.
 
 The tables are not typed: each is this script's rendering of a run's JSON lines, kept in
 ``benchmarks/results/<benchmark>.jsonl`` and written between the README's markers
@@ -11,6 +12,7 @@ Usage::
     python benchmarks/nmpc_speed.py > benchmarks/results/nmpc_speed.jsonl
     python benchmarks/nmpc_structure.py --output benchmarks/results/nmpc_structure.jsonl
     python benchmarks/job_imports.py --output benchmarks/results/job_imports.jsonl
+    python benchmarks/job_exit.py --output benchmarks/results/job_exit.jsonl
     python benchmarks/cold_run.py --output benchmarks/results/cold_run.jsonl
     python benchmarks/readme_performance.py            # rewrite the README's blocks
     python benchmarks/readme_performance.py --check    # exit 1 if the README differs
@@ -28,6 +30,7 @@ RESULTS = REPO / "benchmarks" / "results" / "nmpc_speed.jsonl"
 STRUCTURE_RESULTS = REPO / "benchmarks" / "results" / "nmpc_structure.jsonl"
 IMPORTS_RESULTS = REPO / "benchmarks" / "results" / "job_imports.jsonl"
 COLD_RESULTS = REPO / "benchmarks" / "results" / "cold_run.jsonl"
+EXIT_RESULTS = REPO / "benchmarks" / "results" / "job_exit.jsonl"
 
 
 def markers(name: str) -> tuple[str, str]:
@@ -320,6 +323,27 @@ def render_imports(path: Path = IMPORTS_RESULTS) -> str:
     return "\n".join(out) + "\n"
 
 
+def render_exit(path: Path = EXIT_RESULTS) -> str:
+    """The table of ``benchmarks/job_exit.py``'s run: per kind of job the interpreter's own exit and
+    the frozen one (median and range, ms) and the median and range of the per-pair ratios."""
+    info, rows = _run_and_rows(path, {"kind", "plain_ms", "hook_ms", "ratio"}, "job_exit.py", "kinds of job")
+    out = [
+        _run_line(info, path),
+        "",
+        "| job (imports as) | exit ms, the interpreter's own | exit ms, frozen | ratio, median (range) |",
+        "| --- | --- | --- | --- |",
+    ]
+    for r in rows:
+        cells = [f"{r[k]['median']:.0f} ({r[k]['min']:.0f}-{r[k]['max']:.0f})" for k in ("plain_ms", "hook_ms")]
+        ratio = r["ratio"]
+        out.append(
+            f"| {r['kind']} | {cells[0]} | {cells[1]} | {ratio['median']:.1f} ({ratio['min']:.1f}-{ratio['max']:.1f}) |"
+        )
+    out.append("")
+    out.append(f"{rows[0]['repeats']} alternating pairs per kind.")
+    return "\n".join(out) + "\n"
+
+
 def _machine(run: dict) -> str:
     """How fast the shared machine was during a cold run (runs before these fields had none)."""
     if "probe_ms" not in run:
@@ -395,6 +419,7 @@ BLOCKS = {
     "nmpc_speed": (RESULTS, render),
     "nmpc_structure": (STRUCTURE_RESULTS, render_structure),
     "job_imports": (IMPORTS_RESULTS, render_imports),
+    "job_exit": (EXIT_RESULTS, render_exit),
     "cold_run": (COLD_RESULTS, render_cold_run),
 }
 """Benchmark name -> (its committed run, its rendering): one README block each."""

@@ -584,3 +584,38 @@ def test_a_closed_loop_that_does_not_complete_is_an_error_line_not_a_row(monkeyp
         "- rti_qrqp (45 deg) did not complete its closed loop: closed loop failed: controller raised KeyError: 't'",
         "- sqp_hpipm (45 deg) did not build: RuntimeError: Assertion failed",
     ]
+
+
+def test_job_exit_times_both_exits_from_the_scripts_last_statement(tmp_path):
+    """job_exit.py: the hooked script registers the preamble's call before its imports, the plain one
+    does not; both write the timestamp last; a failing script is an error, not a time."""
+    job_exit = load_file("benchmarks/job_exit.py")
+    stamp = tmp_path / "t.stamp"
+    hooked, plain = job_exit.script("import json", stamp, True), job_exit.script("import json", stamp, False)
+    assert hooked.index("freeze_at_exit") < hooked.index("import json") < hooked.index(str(stamp))
+    assert "freeze_at_exit" not in plain and plain.rstrip().endswith("write(repr(time.time()))")
+    line = job_exit.measure("tiny", "import json", 2, tmp_path)
+    assert line["kind"] == "tiny" and line["repeats"] == 2
+    for key in ("plain_ms", "hook_ms", "ratio"):
+        assert 0 < line[key]["min"] <= line[key]["median"] <= line[key]["max"]
+    assert line["plain_ms"]["max"] < 5e3  # a timestamp left from another script would be far off
+    with pytest.raises(RuntimeError, match=r"(?s)the job script failed \(1\).*ZeroDivisionError"):
+        job_exit.exit_ms("1 / 0", stamp, {})
+
+
+def test_the_exit_table_is_a_run_of_every_kind_of_job(tmp_path):
+    """benchmarks/results/job_exit.jsonl is a run of job_exit.py over its KINDS, and a line of
+    another benchmark in it is an error that names the file and line."""
+    import json
+
+    rp = load_file("benchmarks/readme_performance.py")
+    job_exit = load_file("benchmarks/job_exit.py")
+    lines = [json.loads(line) for line in rp.EXIT_RESULTS.read_text().splitlines()]
+    assert lines[0]["run"] and lines[0]["command"].startswith("python benchmarks/job_exit.py")
+    assert [r["kind"] for r in lines[1:]] == list(job_exit.KINDS)
+    table = rp.render_exit()
+    assert "job_exit.jsonl" in table and table.count("\n| ") == 2 + len(lines[1:])  # header, rule, rows
+    bad = tmp_path / "job_exit.jsonl"
+    bad.write_text(json.dumps(lines[0]) + "\n" + json.dumps({"config": "x"}) + "\n")
+    with pytest.raises(SystemExit, match=r"job_exit.jsonl:2: not a line of job_exit.py"):
+        rp.render_exit(bad)

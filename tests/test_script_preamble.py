@@ -309,6 +309,14 @@ def test_a_frozen_exit_keeps_every_files_data(tmp_path):
     assert (cycle, plain) == ("in a cycle", "plain")
 
 
+def test_a_frozen_exit_keeps_the_data_of_a_file_in_garbage(tmp_path):
+    # the cycle is garbage before the exit (Python 3.11's own exit loses its buffer, by hand)
+    head = "import hybridbalance_job\nhybridbalance_job.freeze_at_exit()"
+    done, cycle, plain = _exit_script(tmp_path, head, "del holder, plain\n")
+    assert done.returncode == 0, done.stderr
+    assert (cycle, plain) == ("in a cycle", "plain")
+
+
 def test_freezing_without_the_flush_would_lose_a_cycles_buffer(tmp_path):
     # why flush_and_freeze flushes first: a frozen cycle is never freed, so its file never writes
     done, cycle, plain = _exit_script(tmp_path, "import atexit, gc\natexit.register(gc.freeze)")
