@@ -1,7 +1,8 @@
 """A run's trajectory file: RunRecord.save writes with the csv module (a run never imports pandas)
 exactly what pandas' ``to_csv(index=False, float_format="%.17g")`` writes, and reads back
 exactly; and a hybrid closed-loop job's imports stay free of pandas, SciPy (the LQR's Riccati
-equation is solved with NumPy), matplotlib and python-control (an SMC job's load scipy.signal)."""
+equation is solved with NumPy), matplotlib and python-control (an SMC job's load scipy.linalg, for
+the QR of its surface gain, and not scipy.signal)."""
 
 from __future__ import annotations
 
@@ -52,8 +53,8 @@ def test_save_writes_what_pandas_writes_and_reads_back_exactly(tmp_path, seed):
 def test_run_jobs_and_log_ingestion_import_no_library_they_do_not_use(tmp_path):
     """One process (each start-up costs a second): a closed-loop run job of the hybrid loads no
     table, SciPy, signal-processing or plotting library; ingesting logs then loads pandas but no
-    optimiser (only fitting a filter's time constant needs one); an SMC run job then loads
-    scipy.signal (its surface gain) but no plotting library, and cannot import pandas: ingestion
+    optimiser (only fitting a filter's time constant needs one); an SMC run job then loads neither
+    scipy.signal (its surface gain is placed without it) nor a plotting library, and cannot import pandas: ingestion
     has loaded it, so it is removed and made unimportable for the SMC run (an import raises)."""
     code = f"""
 import sys
@@ -71,7 +72,7 @@ for m in [m for m in sys.modules if m == "pandas" or m.startswith("pandas.")]:
     del sys.modules[m]
 sys.modules["pandas"] = None
 run("smc")
-heavy += [f"smc:{{m}}" for m in ("matplotlib", "control") if m in sys.modules]
+heavy += [f"smc:{{m}}" for m in ("scipy.signal", "matplotlib", "control") if m in sys.modules]
 print(" ".join(heavy))
 """
     from pipeline_helpers import REPO

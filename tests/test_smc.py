@@ -8,7 +8,13 @@ import numpy as np
 import pytest
 
 from hybridbalance.config import ConfigError
-from hybridbalance.controllers.smc import SMCController, SMCSettings, regular_form, sliding_surface
+from hybridbalance.controllers.smc import (
+    SMCController,
+    SMCSettings,
+    place_single_input,
+    regular_form,
+    sliding_surface,
+)
 from hybridbalance.metrics import performance_indices
 from hybridbalance.model import ModelOptions, Parameters, dynamics, linearise
 from hybridbalance.plants.ode import ODEPlant
@@ -45,6 +51,67 @@ def test_sliding_motion_has_the_designed_poles(poles, options):
     assert np.allclose(eig, expected, atol=1e-7)
     # the motion stays on s = 0: c^T A_eq = 0
     assert np.allclose(c @ A_eq, 0.0, atol=1e-9)
+
+
+def test_single_input_placement_is_place_poles_bit_for_bit():
+    """place_single_input against scipy.signal.place_poles with ==: the SMC's regular forms (both
+    model forms, the config's and the test poles, masses of the Monte-Carlo range, poles unsorted)
+    and random systems of 2-5 states over four decades of scale (some so ill-conditioned that
+    neither places the poles to better than 1e-5)."""
+    from scipy.signal import place_poles
+
+    from hybridbalance.settings import SMCSettings as Defaults
+
+    cases = []
+    for options in OPTIONS:
+        for m_h in (P.m_h, 0.6 * P.m_h, 1.4 * P.m_h):
+            _, A11, A12 = regular_form(*linearise(Parameters(m_h=m_h), options))
+            for poles in [*POLE_SETS, Defaults().surface_poles, (-6.0, -2.0, -4.0)]:
+                cases.append((A11, A12, np.array(poles, float)))
+    smc_cases = len(cases)
+    rng = np.random.default_rng(20261224)
+    for _ in range(400):
+        n = int(rng.integers(2, 6))
+        scale = 10 ** rng.uniform(-2, 2)
+        cases.append((rng.normal(size=(n, n)) * scale, rng.normal(size=(n, 1)), -rng.uniform(0.1, 50, size=n)))
+    for i, (A, B, poles) in enumerate(cases):
+        K = place_single_input(A, B, poles)
+        assert K.shape == (1, A.shape[0]) and K.dtype == np.float64
+        assert np.array_equal(K, place_poles(A, B, poles).gain_matrix), (A, B, poles)
+        if i < smc_cases:  # the SMC's own, well-conditioned systems also get their poles
+            placed = np.linalg.eigvals(A - B @ K)
+            np.testing.assert_allclose(np.sort(placed.real), np.sort(poles), rtol=1e-9)
+            assert np.abs(placed.imag).max() < 1e-9
+
+
+@pytest.mark.parametrize(
+    ("A", "B", "poles", "message"),
+    [
+        (np.eye(3), np.ones((3, 2)), [-1, -2, -3], "B n x 1"),
+        (np.eye(3), np.ones((2, 1)), [-1, -2, -3], "B n x 1"),
+        (np.ones((3, 2)), np.ones((3, 1)), [-1, -2, -3], "A n x n"),
+        (np.eye(3), np.ones((3, 1)), [-1, -2], "n poles"),
+        (np.eye(1), np.ones((1, 1)), [-1], "n >= 2"),
+        (np.eye(3), np.zeros((3, 1)), [-1, -2, -3], "rank 1"),
+        (np.eye(3), np.ones((3, 1)), [-1, -2, -1], "distinct poles"),
+    ],
+)
+def test_single_input_placement_rejects_what_it_does_not_place(A, B, poles, message):
+    with pytest.raises(ValueError, match=message):
+        place_single_input(A, B, np.array(poles, float))
+
+
+def test_building_an_smc_does_not_import_scipy_signal():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\nfrom hybridbalance.controllers.smc import SMCController\n"
+        "from hybridbalance.model import Parameters\nSMCController(Parameters(), 80.0)\n"
+        "print('scipy.signal' in sys.modules, 'scipy.linalg' in sys.modules)"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.split() == ["False", "True"]
 
 
 @pytest.mark.parametrize(

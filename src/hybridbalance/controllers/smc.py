@@ -68,7 +68,7 @@ from hybridbalance.controllers.base import StepInfo, saturate
 from hybridbalance.model import ModelOptions, Parameters, accelerations, linearise
 from hybridbalance.settings import Settings, SMCSettings
 
-__all__ = ["SMCSettings", "SMCController", "sliding_surface", "regular_form", "build"]
+__all__ = ["SMCSettings", "SMCController", "sliding_surface", "place_single_input", "regular_form", "build"]
 
 
 def regular_form(A: np.ndarray, B: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -98,14 +98,49 @@ def sliding_surface(A: np.ndarray, B: np.ndarray, poles) -> np.ndarray:
     poles = np.asarray(poles, float)
     if poles.shape != (3,) or np.any(poles >= 0) or len(set(poles.tolist())) != 3:
         raise ValueError(f"surface_poles must be three distinct negative numbers, got {poles}")
-    # here, not at the top: scipy.signal (which loads scipy.stats and scipy.optimize) costs 1.3 s
-    # of imports that only building an SMC needs. Not replaced by Ackermann's formula, equal to
-    # 4e-16: the SMC's closed loops amplify that much (benchmarks/smc_rounding_sensitivity.py)
-    from scipy.signal import place_poles
-
     T, A11, A12 = regular_form(A, B)
-    K1 = place_poles(A11, A12, poles).gain_matrix.reshape(3)
+    K1 = place_single_input(A11, A12, poles).reshape(3)
     return np.concatenate([K1, [1.0]]) @ T
+
+
+def place_single_input(A: np.ndarray, B: np.ndarray, poles: np.ndarray) -> np.ndarray:
+    """Gain ``K`` (1 x n) with ``eig(A - B K) = poles``: ``scipy.signal.place_poles(A, B,
+    poles).gain_matrix`` for one input and real, distinct poles, bit for bit.
+
+    The path ``place_poles`` takes (SciPy 1.17) for ``rank(B) = 1 < n`` and real poles, with the
+    same NumPy and LAPACK calls in the same order: poles sorted; ``B = [u0 u1] [z; 0]`` (QR); per
+    pole the null vector of ``u1^T (A - p I)`` (the sum of the kernel columns of a full QR of its
+    transpose, normalised) as a column of the transfer matrix ``X`` (nothing to optimise with one
+    input); ``M = X diag(p) X^-1`` and ``K = -z^-1 u0^T (M - A)``, in complex arithmetic as there.
+    Why not a formula of its own: the SMC's closed loops amplify rounding differences of 4e-16 in
+    this gain (Ackermann's formula; benchmarks/smc_rounding_sensitivity.py) into different tables.
+    Why not ``place_poles`` itself: importing ``scipy.signal`` costs an SMC job about 1.1 CPU-s more
+    than NumPy alone, ``scipy.linalg`` (its QR) about 0.4 (``/usr/bin/time``, 2026-12-24).
+    ``tests/test_smc.py`` compares the two with ``==``. The QR stays SciPy's: NumPy's equalled it
+    on 20,000 random matrices (by hand) but is another OpenBLAS build (64-bit integers), so its
+    equality would be a measurement, not a construction.
+    """
+    from scipy.linalg import qr  # here: building an SMC is the only use
+
+    A = np.asarray(A, float)
+    B = np.asarray(B, float)
+    poles = np.sort(np.asarray(poles, float))
+    n = A.shape[0]
+    if B.ndim != 2 or B.shape != (n, 1) or A.shape != (n, n) or poles.shape != (n,) or n < 2:
+        raise ValueError(f"need A n x n, B n x 1 and n poles with n >= 2; got {A.shape}, {B.shape}, {poles.shape}")
+    if np.linalg.matrix_rank(B) != 1 or len(set(poles.tolist())) != n:
+        raise ValueError("need B of rank 1 and distinct poles")
+    u, z = qr(B, mode="full")
+    u0, u1, z = u[:, :1], u[:, 1:], z[:1, :]
+    columns = []
+    for p in poles:
+        pole_space = np.dot(u1.T, A - p * np.eye(n)).T
+        Q, _ = qr(pole_space, mode="full")
+        x = np.sum(Q[:, pole_space.shape[1] :], axis=1)[:, np.newaxis]
+        columns.append(x / np.linalg.norm(x))
+    X = np.hstack(columns).astype(complex)
+    m = np.linalg.solve(X.T, np.dot(np.diag(poles), X.T)).T
+    return np.real(-np.linalg.solve(z, np.dot(u0.T, m - A)))
 
 
 @dataclass
