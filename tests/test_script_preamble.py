@@ -287,55 +287,81 @@ holder = Holder()
 holder.itself = holder  # a reference cycle: only the cyclic collector frees it
 holder.file = open({path!r}, "w")
 holder.file.write("in a cycle")
+holder.binary = open({path!r} + ".bin", "wb")
+holder.binary.write(b"bytes in a cycle")
 plain = open({plain!r}, "w")
 plain.write("plain")
 """
+_HOOK = "import hybridbalance_job\nhybridbalance_job.freeze_at_exit()"
 
 
 def _exit_script(tmp_path, head, body=""):
-    """Run ``head`` + a module-level file in a reference cycle + a plain open file + ``body``;
-    returns the process and what the two files hold after it exited."""
+    """Run ``head`` + a module-level text and binary file in a reference cycle + a plain open file
+    + ``body``; returns the process and what the three files hold after it exited."""
     cycle, plain = tmp_path / "cycle.txt", tmp_path / "plain.txt"
     script = tmp_path / "job.py"
     files = _CYCLE.format(path=str(cycle), plain=str(plain))
     script.write_text(f"import sys\nsys.path.insert(0, {_RULES!r})\n{head}\n{files}{body}")
     done = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, cwd=tmp_path)
-    return done, cycle.read_text(), plain.read_text()
+    binary = (tmp_path / "cycle.txt.bin").read_bytes().decode()
+    return done, cycle.read_text(), plain.read_text() + "|" + binary
+
+
+def _freezes(tmp_path, body):
+    """What flush_and_freeze returns, and the freeze count after it, with ``body`` run before."""
+    done, _, _ = _exit_script(tmp_path, "import gc\nimport hybridbalance_job", body + _ASK)
+    assert done.returncode == 0, done.stderr
+    return done.stdout.split()
+
+
+_ASK = "\nprint(hybridbalance_job.flush_and_freeze(), gc.get_freeze_count())\n"
 
 
 def test_a_frozen_exit_keeps_every_files_data(tmp_path):
-    done, cycle, plain = _exit_script(tmp_path, "import hybridbalance_job\nhybridbalance_job.freeze_at_exit()")
+    done, cycle, plain = _exit_script(tmp_path, _HOOK)
     assert done.returncode == 0, done.stderr
-    assert (cycle, plain) == ("in a cycle", "plain")
+    assert (cycle, plain) == ("in a cycle", "plain|bytes in a cycle")
+
+
+def test_an_atexit_handler_of_the_job_runs_before_the_freeze(tmp_path):
+    # registered after the preamble's: runs first, and what it writes into the cycle's file is kept
+    body = "import atexit\natexit.register(lambda: holder.file.write(' and at exit'))\n"
+    done, cycle, _ = _exit_script(tmp_path, _HOOK, body)
+    assert done.returncode == 0, done.stderr
+    assert cycle == "in a cycle and at exit"
 
 
 def test_a_frozen_exit_keeps_the_data_of_a_file_in_garbage(tmp_path):
     # the cycle is garbage before the exit (Python 3.11's own exit loses its buffer, by hand)
-    head = "import hybridbalance_job\nhybridbalance_job.freeze_at_exit()"
-    done, cycle, plain = _exit_script(tmp_path, head, "del holder, plain\n")
+    done, cycle, plain = _exit_script(tmp_path, _HOOK, "del holder, plain\n")
     assert done.returncode == 0, done.stderr
-    assert (cycle, plain) == ("in a cycle", "plain")
+    assert (cycle, plain) == ("in a cycle", "plain|bytes in a cycle")
 
 
 def test_freezing_without_the_flush_would_lose_a_cycles_buffer(tmp_path):
     # why flush_and_freeze flushes first: a frozen cycle is never freed, so its file never writes
     done, cycle, plain = _exit_script(tmp_path, "import atexit, gc\natexit.register(gc.freeze)")
     assert done.returncode == 0, done.stderr
-    assert (cycle, plain) == ("", "plain")
+    assert (cycle, plain) == ("", "plain|")
 
 
 @pytest.mark.parametrize(("body", "status"), [("raise RuntimeError('job failed')", 1), ("sys.exit(3)", 3)])
 def test_a_frozen_exit_keeps_the_jobs_exit_status(tmp_path, body, status):
-    done, cycle, _ = _exit_script(tmp_path, "import hybridbalance_job\nhybridbalance_job.freeze_at_exit()", body)
+    done, cycle, _ = _exit_script(tmp_path, _HOOK, body)
     assert done.returncode == status
     assert cycle == "in a cycle"
     assert ("RuntimeError: job failed" in done.stderr) == (status == 1)
 
 
-def test_a_file_that_cannot_flush_leaves_the_exit_to_the_interpreter(tmp_path):
-    body = """
-import gc, io
-import hybridbalance_job
+def test_closed_and_detached_files_do_not_stop_the_freeze(tmp_path):
+    body = "import io\nclosed = open('closed.txt', 'w')\nclosed.close()\n"
+    body += "wrapper = io.TextIOWrapper(io.BytesIO())\nbuffer = wrapper.detach()\n"
+    answer = _freezes(tmp_path, body)
+    assert answer[0] == "True" and int(answer[1]) > 0
+
+
+_REFUSING = """
+import io
 class Refusing(io.RawIOBase):
     def writable(self):
         return True
@@ -343,11 +369,34 @@ class Refusing(io.RawIOBase):
         raise OSError("disk full")
 bad = io.BufferedWriter(Refusing())
 bad.write(b"x")
-print(hybridbalance_job.flush_and_freeze(), gc.get_freeze_count())
-bad.close = lambda: None  # its dealloc's error is not this test's
 """
-    done, _, _ = _exit_script(tmp_path, "", body)
-    assert done.stdout.split() == ["False", "0"], done.stderr
+_FINALISED = {
+    "refusing": _REFUSING,
+    "gzip": "import gzip\nholder.gz = gzip.open('cycle.gz', 'wt')\nholder.gz.write('compressed')\n",
+    "subclass": "import io\nclass Mine(io.StringIO):\n    pass\nholder.mine = Mine()\n",
+    "temporary": "import tempfile\nholder.tmp = tempfile.NamedTemporaryFile(dir='.', prefix='tmp_', delete=True)\n",
+    "zip": "import zipfile\nholder.zip = zipfile.ZipFile('cycle.zip', 'w')\nholder.zip.writestr('a.txt', 'zipped')\n",
+}
+
+
+@pytest.mark.parametrize("kind", list(_FINALISED))
+def test_a_finaliser_that_does_more_than_flush_leaves_the_exit_to_the_interpreter(tmp_path, kind):
+    """An open file that is not io's own (gzip, a subclass), a live temporary file, zip file or a
+    flush that raises: nothing frozen; and the real exit then finishes them as the interpreter does
+    (the gzip stream and the zip archive complete, the temporary file deleted)."""
+    assert _freezes(tmp_path, _FINALISED[kind]) == ["False", "0"]
+    done, cycle, _ = _exit_script(tmp_path, _HOOK, _FINALISED[kind])
+    assert done.returncode == 0 and cycle == "in a cycle", done.stderr
+    if kind == "gzip":
+        import gzip
+
+        assert gzip.decompress((tmp_path / "cycle.gz").read_bytes()) == b"compressed"
+    if kind == "zip":
+        import zipfile
+
+        assert zipfile.ZipFile(tmp_path / "cycle.zip").read("a.txt") == b"zipped"
+    if kind == "temporary":
+        assert not list(tmp_path.glob("tmp_*"))
 
 
 def test_the_patched_preamble_freezes_the_jobs_exit(tmp_path):

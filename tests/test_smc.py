@@ -73,7 +73,8 @@ def test_single_input_placement_is_place_poles_bit_for_bit():
     for _ in range(400):
         n = int(rng.integers(2, 6))
         scale = 10 ** rng.uniform(-2, 2)
-        cases.append((rng.normal(size=(n, n)) * scale, rng.normal(size=(n, 1)), -rng.uniform(0.1, 50, size=n)))
+        B = rng.normal(size=(n, 1)) * 10 ** rng.uniform(-2, 2)
+        cases.append((rng.normal(size=(n, n)) * scale, B, -rng.uniform(0.1, 50, size=n)))
     for i, (A, B, poles) in enumerate(cases):
         K = place_single_input(A, B, poles)
         assert K.shape == (1, A.shape[0]) and K.dtype == np.float64
@@ -94,11 +95,24 @@ def test_single_input_placement_is_place_poles_bit_for_bit():
         (np.eye(1), np.ones((1, 1)), [-1], "n >= 2"),
         (np.eye(3), np.zeros((3, 1)), [-1, -2, -3], "rank 1"),
         (np.eye(3), np.ones((3, 1)), [-1, -2, -1], "distinct poles"),
+        (np.eye(3), np.ones((3, 1)), [-1, -2 + 1j, -2 - 1j], "real poles"),
     ],
 )
 def test_single_input_placement_rejects_what_it_does_not_place(A, B, poles, message):
     with pytest.raises(ValueError, match=message):
-        place_single_input(A, B, np.array(poles, float))
+        place_single_input(A, B, np.array(poles))
+
+
+@pytest.mark.parametrize("options", OPTIONS, ids=["paper", "reaction"])
+def test_the_surface_is_the_one_place_poles_gave_bit_for_bit(options):
+    """sliding_surface as it was written with place_poles (until 2026-12-24), compared with ==."""
+    from scipy.signal import place_poles
+
+    A, B = linearise(P, options)
+    for poles in [*POLE_SETS, (-1.0, -3.0, -9.0)]:
+        T, A11, A12 = regular_form(A, B)
+        K1 = place_poles(A11, A12, np.asarray(poles, float)).gain_matrix.reshape(3)
+        assert np.array_equal(sliding_surface(A, B, poles), np.concatenate([K1, [1.0]]) @ T)
 
 
 def test_building_an_smc_does_not_import_scipy_signal():

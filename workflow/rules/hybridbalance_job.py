@@ -9,9 +9,9 @@ nothing, so a job pays only for its own imports. (The module's name is long so t
 own module shadows it on the job's path.)
 
 The preamble also calls :func:`freeze_at_exit`: a job's interpreter, at exit, tears down every
-module it imported, and its cyclic garbage collector examines the whole heap again on the way
-(about 0.2 s for a job that imported matplotlib or pandas; the README's "Measured performance"
-has the runs). Every job's slot waits for it.
+module it imported, presumably with its cyclic garbage collector examining the heap again on the
+way; freezing the heap first makes the exit of a job that imported matplotlib or pandas several
+times shorter (the README's "A job's exit" has the runs). Every job's slot waits for its exit.
 """
 
 from __future__ import annotations
@@ -79,31 +79,60 @@ class Job:
 
 
 def freeze_at_exit() -> None:
-    """Run :func:`flush_and_freeze` after every other ``atexit`` handler (call it before any
-    other is registered: they run last to first)."""
+    """Run :func:`flush_and_freeze` at exit, after every ``atexit`` handler registered later (the
+    job's own and its libraries'; they run last to first). One registered at start-up, before the
+    preamble (a ``sitecustomize``, coverage's ``.pth`` hook), runs after it."""
     import atexit
 
     atexit.register(flush_and_freeze)
 
 
+_PLAIN_FILES = ("FileIO", "BufferedReader", "BufferedWriter", "BufferedRandom", "BufferedRWPair")
+_PLAIN_FILES += ("TextIOWrapper", "BytesIO", "StringIO")
+_FINALISED = (("tempfile", "_TemporaryFileWrapper"), ("zipfile", "ZipFile"), ("tarfile", "TarFile"))
+"""Classes whose instances, if alive at exit, leave the exit to the interpreter: their finaliser
+does more than flush (deletes a temporary file, writes a zip's or tar's last records). Looked up
+only in modules the job has loaded."""
+
+
 def flush_and_freeze() -> bool:
     """Flush every open file, then ``gc.freeze()`` every live object; True if it froze.
 
-    Frozen objects are out of the cyclic collector's reach, so the interpreter's teardown frees
-    them by reference counts alone and does not examine them again. What the collector would
-    still have done is free objects in reference cycles, and a file in one would then have
-    written its buffer; so first every open file (every ``io`` object the collector tracks) is
-    flushed. If a flush raises, nothing is frozen and the exit is the interpreter's own (which
-    reports the error when it frees that file). Exit status, ``atexit`` handlers, threads and the
+    A frozen object is out of the cyclic collector's reach: the teardown leaves it to reference
+    counts, and objects in reference cycles among the frozen are not freed at all (the process
+    ends). The collector would otherwise have freed such a cycle, and run its finalisers: a file's
+    writes its buffer, which the flush here does first, for every open file the collector tracks.
+    Nothing is frozen, and the exit is the interpreter's own, when a finaliser could do more than
+    a flush: an open file that is not one of ``io``'s own classes (a gzip, bz2 or lzma file closes
+    its stream; a subclass may do anything), a live instance of :data:`_FINALISED`, or a flush that
+    raised (the interpreter then reports it when it frees that file). What stays out of reach: any
+    other object in a cycle alive at exit whose finaliser writes something (Python does not promise
+    to run those at exit either). Exit status, the other ``atexit`` handlers, threads and the
     standard streams' flush are the interpreter's as before."""
     import _io
     import gc
+    import sys
 
+    plain = tuple(getattr(_io, name) for name in _PLAIN_FILES)
+    finalised = tuple(
+        getattr(sys.modules[module], name)
+        for module, name in _FINALISED
+        if module in sys.modules and hasattr(sys.modules[module], name)
+    )
     for obj in gc.get_objects():
-        if isinstance(obj, _io._IOBase) and not obj.closed:
+        if isinstance(obj, _io._IOBase):
+            try:
+                if obj.closed:
+                    continue
+            except ValueError:  # a detached text wrapper: its buffer is another object of the heap
+                continue
+            if type(obj) not in plain:
+                return False
             try:
                 obj.flush()
             except Exception:
                 return False
+        elif finalised and isinstance(obj, finalised):
+            return False
     gc.freeze()
     return True

@@ -108,20 +108,23 @@ def place_single_input(A: np.ndarray, B: np.ndarray, poles: np.ndarray) -> np.nd
     poles).gain_matrix`` for one input and real, distinct poles, bit for bit.
 
     The path ``place_poles`` takes (SciPy 1.17) for ``rank(B) = 1 < n`` and real poles, with the
-    same NumPy and LAPACK calls in the same order: poles sorted; ``B = [u0 u1] [z; 0]`` (QR); per
+    same NumPy and LAPACK calls on the same values in the same order (the rank test, which changes
+    nothing, comes before the QR here and after it there): poles sorted; ``B = [u0 u1] [z; 0]`` (QR); per
     pole the null vector of ``u1^T (A - p I)`` (the sum of the kernel columns of a full QR of its
     transpose, normalised) as a column of the transfer matrix ``X`` (nothing to optimise with one
     input); ``M = X diag(p) X^-1`` and ``K = -z^-1 u0^T (M - A)``, in complex arithmetic as there.
     Why not a formula of its own: the SMC's closed loops amplify rounding differences of 4e-16 in
     this gain (Ackermann's formula; benchmarks/smc_rounding_sensitivity.py) into different tables.
-    Why not ``place_poles`` itself: importing ``scipy.signal`` costs an SMC job about 1.1 CPU-s more
-    than NumPy alone, ``scipy.linalg`` (its QR) about 0.4 (``/usr/bin/time``, 2026-12-24).
+    Why not ``place_poles`` itself: importing ``scipy.signal`` costs an SMC job 1.1-1.4 CPU-s more
+    than NumPy alone, ``scipy.linalg`` (its QR) about 0.4 (``/usr/bin/time``, 3 runs each, 2026-12-24).
     ``tests/test_smc.py`` compares the two with ``==``. The QR stays SciPy's: NumPy's equalled it
     on 20,000 random matrices (by hand) but is another OpenBLAS build (64-bit integers), so its
     equality would be a measurement, not a construction.
     """
     from scipy.linalg import qr  # here: building an SMC is the only use
 
+    if np.iscomplexobj(poles):
+        raise ValueError(f"need real poles, got {poles}")
     A = np.asarray(A, float)
     B = np.asarray(B, float)
     poles = np.sort(np.asarray(poles, float))
