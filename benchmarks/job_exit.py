@@ -3,17 +3,17 @@
     python benchmarks/job_exit.py [--repeats N] [--output FILE]
 
 A job's slot is held from its command until its interpreter has exited. The exit tears down every
-module the job imported, and on the way the cyclic collector examines the heap again; the patched
-script preamble (``workflow/rules/script_preamble.py``) registers
-``hybridbalance_job.freeze_at_exit`` first, so that, after every other ``atexit`` handler, it
-flushes every open file and freezes the heap. For each kind of job (:data:`KINDS`: the imports of
-a simulation job, of a figure job and of a table job) each repeat starts the same script twice,
-once plain and once with the hook, in alternating order, in a fresh interpreter each (with
-``OPENBLAS_NUM_THREADS=1``, as Snakemake starts a one-thread job), and measures from the script's
-last statement (a timestamp it writes, before any ``atexit`` handler) until this process' wait for
-it returned; so the hook's own work is inside the time. Prints the run line (as the NMPC
-benchmarks print it), one JSON line per kind with both medians, the ranges and the median of the
-per-repeat ratios (plain / hook) with its range.
+module the job imported, presumably with the cyclic collector examining the heap again on the way;
+the patched script preamble (``workflow/rules/script_preamble.py``) registers
+``hybridbalance_job.freeze_at_exit`` before the job's imports, so that, after the ``atexit``
+handlers registered later, it flushes every open file and freezes the heap. For each kind of job
+(:data:`KINDS`: the imports of a simulation job, of a figure job and of a table job) each repeat
+starts the same script twice, once plain and once with the hook, in alternating order, in a fresh
+interpreter each (with ``OPENBLAS_NUM_THREADS=1``, as Snakemake starts a one-thread job), and
+measures from the script's last statement (a timestamp it writes, before any ``atexit`` handler)
+until this process' wait for it returned; so the hook's own work is inside the time. Prints the
+run line (as the NMPC benchmarks print it), one JSON line per kind with both medians, the ranges
+and the median of the per-repeat ratios (plain / hook) with its range.
 """
 
 from __future__ import annotations
@@ -30,6 +30,9 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 RULES = ROOT / "workflow" / "rules"
+sys.path.insert(0, str(RULES))
+from script_preamble import EXIT  # noqa: E402  (workflow/rules is no package)
+
 KINDS = {
     "simulation": "import hybridbalance.studies.comparison, hybridbalance.controllers.nmpc, casadi",
     "figure": "import hybridbalance.figures.fig1_model",
@@ -40,10 +43,11 @@ CasADi for an NMPC case; ``fig1_model``; ``render_table``); the script does noth
 
 
 def script(imports: str, stamp: Path, hook: bool) -> str:
-    """A job's imports, then the timestamp; with ``hook`` the preamble's call before them."""
+    """A job's imports, then the timestamp; with ``hook`` the preamble's call
+    (``script_preamble.EXIT``, the text the pipeline's jobs run) before them."""
     head = f"import sys\nsys.path.insert(0, {str(RULES)!r})\n"
     if hook:
-        head += "__import__('hybridbalance_job').freeze_at_exit()\n"
+        head += f"{EXIT}\n"
     return f"{head}{imports}\nimport time\nopen({str(stamp)!r}, 'w').write(repr(time.time()))\n"
 
 
@@ -68,12 +72,9 @@ def measure(kind: str, imports: str, repeats: int, workdir: Path) -> dict:
         for hook in order:
             (hooked if hook else plain).append(exit_ms(script(imports, stamp, hook), stamp, env))
     ratios = [p / h for p, h in zip(plain, hooked)]
-    return {
-        "kind": kind,
-        "repeats": repeats,
-        "plain_ms": {"median": statistics.median(plain), "min": min(plain), "max": max(plain)},
-        "hook_ms": {"median": statistics.median(hooked), "min": min(hooked), "max": max(hooked)},
-        "ratio": {"median": statistics.median(ratios), "min": min(ratios), "max": max(ratios)},
+    spread = {"plain_ms": plain, "hook_ms": hooked, "ratio": ratios}
+    return {"kind": kind, "repeats": repeats} | {
+        key: {"median": statistics.median(v), "min": min(v), "max": max(v)} for key, v in spread.items()
     }
 
 

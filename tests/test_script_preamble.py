@@ -376,14 +376,17 @@ _FINALISED = {
     "subclass": "import io\nclass Mine(io.StringIO):\n    pass\nholder.mine = Mine()\n",
     "temporary": "import tempfile\nholder.tmp = tempfile.NamedTemporaryFile(dir='.', prefix='tmp_', delete=True)\n",
     "zip": "import zipfile\nholder.zip = zipfile.ZipFile('cycle.zip', 'w')\nholder.zip.writestr('a.txt', 'zipped')\n",
+    "finaliser": "class Last:\n    def __del__(self):\n        open('finalised.txt', 'w').write('ran')\n"
+    "holder.last = Last()\n",
 }
 
 
 @pytest.mark.parametrize("kind", list(_FINALISED))
 def test_a_finaliser_that_does_more_than_flush_leaves_the_exit_to_the_interpreter(tmp_path, kind):
-    """An open file that is not io's own (gzip, a subclass), a live temporary file, zip file or a
-    flush that raises: nothing frozen; and the real exit then finishes them as the interpreter does
-    (the gzip stream and the zip archive complete, the temporary file deleted)."""
+    """An open file that is not io's own (gzip, a subclass), a live object with a __del__ written in
+    Python (a temporary file's closer, a zip file, a class of the job's) or a flush that raises:
+    nothing frozen; and the real exit then finishes them as the interpreter does (the gzip stream
+    and the zip archive complete, the temporary file deleted)."""
     assert _freezes(tmp_path, _FINALISED[kind]) == ["False", "0"]
     done, cycle, _ = _exit_script(tmp_path, _HOOK, _FINALISED[kind])
     assert done.returncode == 0 and cycle == "in a cycle", done.stderr
@@ -397,6 +400,7 @@ def test_a_finaliser_that_does_more_than_flush_leaves_the_exit_to_the_interprete
         assert zipfile.ZipFile(tmp_path / "cycle.zip").read("a.txt") == b"zipped"
     if kind == "temporary":
         assert not list(tmp_path.glob("tmp_*"))
+    # (a class of the job's: whether its __del__ runs at exit is the interpreter's, as without the handler)
 
 
 def test_the_patched_preamble_freezes_the_jobs_exit(tmp_path):

@@ -89,10 +89,7 @@ def freeze_at_exit() -> None:
 
 _PLAIN_FILES = ("FileIO", "BufferedReader", "BufferedWriter", "BufferedRandom", "BufferedRWPair")
 _PLAIN_FILES += ("TextIOWrapper", "BytesIO", "StringIO")
-_FINALISED = (("tempfile", "_TemporaryFileWrapper"), ("zipfile", "ZipFile"), ("tarfile", "TarFile"))
-"""Classes whose instances, if alive at exit, leave the exit to the interpreter: their finaliser
-does more than flush (deletes a temporary file, writes a zip's or tar's last records). Looked up
-only in modules the job has loaded."""
+"""``io``'s own classes (``_io``): their finaliser flushes and closes, nothing more."""
 
 
 def flush_and_freeze() -> bool:
@@ -104,21 +101,19 @@ def flush_and_freeze() -> bool:
     writes its buffer, which the flush here does first, for every open file the collector tracks.
     Nothing is frozen, and the exit is the interpreter's own, when a finaliser could do more than
     a flush: an open file that is not one of ``io``'s own classes (a gzip, bz2 or lzma file closes
-    its stream; a subclass may do anything), a live instance of :data:`_FINALISED`, or a flush that
-    raised (the interpreter then reports it when it frees that file). What stays out of reach: any
-    other object in a cycle alive at exit whose finaliser writes something (Python does not promise
-    to run those at exit either). Exit status, the other ``atexit`` handlers, threads and the
-    standard streams' flush are the interpreter's as before."""
+    its stream; a subclass may do anything), a live object whose class has a ``__del__`` written in
+    Python (a temporary file's closer deletes it, a zip file writes its directory, any class of the
+    job's), or a flush that raised (the interpreter then reports it when it frees that file). What
+    stays out of reach: an object in a cycle alive at exit whose finaliser is C code that writes
+    something other than a file's buffer (Python does not promise to run finalisers at exit
+    either). Exit status, the other ``atexit`` handlers, threads and the standard streams' flush
+    are the interpreter's as before."""
     import _io
     import gc
-    import sys
 
     plain = tuple(getattr(_io, name) for name in _PLAIN_FILES)
-    finalised = tuple(
-        getattr(sys.modules[module], name)
-        for module, name in _FINALISED
-        if module in sys.modules and hasattr(sys.modules[module], name)
-    )
+    function = type(freeze_at_exit)
+    finalises: dict[type, bool] = {}  # per class: has a __del__ written in Python
     for obj in gc.get_objects():
         if isinstance(obj, _io._IOBase):
             try:
@@ -132,7 +127,11 @@ def flush_and_freeze() -> bool:
                 obj.flush()
             except Exception:
                 return False
-        elif finalised and isinstance(obj, finalised):
-            return False
+        else:
+            cls = type(obj)
+            if cls not in finalises:
+                finalises[cls] = isinstance(getattr(cls, "__del__", None), function)
+            if finalises[cls]:
+                return False
     gc.freeze()
     return True
