@@ -125,6 +125,34 @@ def test_warm_start_shift_moves_every_stage_one_sample_forward():
     )
 
 
+def test_a_warm_sample_hands_the_solver_the_new_parameter_and_the_shifted_plan_and_multipliers():
+    """make_step's fused warm start (one call for the parameter and the three shifts) gives the
+    solver exactly what the separate shifts give for the new measurement, to the bit."""
+    c = NMPCController(P, UMAX, DT, FAST)
+    c.make_step(0.0, x0(30))
+    pr = c.problem
+    w_prev, lx_prev, lg_prev = c._w, c._lam_x, c._lam_g
+    x_meas = np.array([0.01, 0.4, -0.2, 0.3])
+    seen = []
+    call = pr.call
+    pr.call = lambda *args: seen.append(args) or call(*args)
+    try:
+        c.make_step(DT, x_meas)
+    finally:
+        del pr.call
+    w0, p, bounds, lam_x0, lam_g0 = seen[0]
+    p_new = c.nlp_parameter(x_meas)
+    assert np.array_equal(np.asarray(p).ravel(), p_new)
+    assert np.array_equal(np.asarray(w0), np.asarray(pr.shift_w(w_prev, p_new)))
+    assert np.array_equal(np.asarray(lam_x0), np.asarray(pr.shift_lam_x(lx_prev)))
+    assert np.array_equal(np.asarray(lam_g0), np.asarray(pr.shift_lam_g(lg_prev)))
+    assert bounds is c.bounds
+    # and the plan's first inputs are read from the solution
+    u, _ = c.make_step(2 * DT, x_meas)
+    X, U = c.predicted_plan()
+    assert u == U[0] and c._u_next == U[1]
+
+
 def test_ipopt_and_sqp_agree_on_the_optimum():
     ua, _ = NMPCController(P, 30.0, DT, replace(FAST, solver="ipopt")).make_step(0.0, x0(10))
     ub, _ = NMPCController(P, 30.0, DT, replace(FAST, solver="sqpmethod")).make_step(0.0, x0(10))

@@ -191,6 +191,15 @@ class _Transcription:
         self.shift_w = ca.Function("shift_w", [w, p], [ca.vertcat(p[0:4], w[perm_w.tolist()][4:])])
         self.shift_lam_x = ca.Function("shift_lam_x", [lx], [lx[perm_w.tolist()]])
         self.shift_lam_g = ca.Function("shift_lam_g", [lg], [lg[perm_g.tolist()]])
+        # The three shifts and the new parameter in one call (what a warm, primal-dual sample
+        # needs): one call from Python instead of three and a conversion of the parameter.
+        x = ca.MX.sym("x", 4)
+        p_new = ca.vertcat(x, p[4:])
+        self.warm_start = ca.Function(
+            "warm_start",
+            [p, x, w, lx, lg],
+            [p_new, self.shift_w(w, p_new), self.shift_lam_x(lx), self.shift_lam_g(lg)],
+        )
 
     def bounds(self, u_max: float) -> list:
         """``[lbx, ubx, lbg, ubg]`` as DMs: Eq. 40's ``|u_i| <= u_max``, free states, zero defects.
@@ -585,6 +594,7 @@ class NMPCController:
     def reset(self) -> None:
         """Forget the plan and all counters (start of a new run)."""
         self._w = None  # last primal solution (casadi.DM, as returned by the solver)
+        self._p_dm = None  # the NLP parameter of the last solve (DM; its state is replaced first)
         self._lam_g = None  # its multipliers (DM)
         self._lam_x = None
         self._u_next: float | None = None  # its second input, the shifted-plan fallback
@@ -639,15 +649,17 @@ class NMPCController:
         s = self.settings
         x = np.asarray(x, float).reshape(4)
         self._p[0:4] = x
-        x_dm = pr.DM(self._p)  # the NLP parameter, converted once, used by the shift and the solve
         fresh = self._is_fresh(t) and self._w is not None
         lam_x0 = lam_g0 = 0.0
-        if fresh and s.warm_start:
+        if fresh and s.warm_start and s.warm_start_dual and self._lam_g is not None:
+            # the NLP parameter (as a DM, used by the solve and a fallback's shift), the shifted
+            # plan and multipliers, in one call
+            x_dm, w0, lam_x0, lam_g0 = pr.warm_start.call([self._p_dm, x, self._w, self._lam_x, self._lam_g])
+        elif fresh and s.warm_start:
+            x_dm = pr.DM(self._p)
             w0 = pr.shift_w(self._w, x_dm)
-            if s.warm_start_dual and self._lam_g is not None:
-                lam_g0 = pr.shift_lam_g(self._lam_g)
-                lam_x0 = pr.shift_lam_x(self._lam_x)
         else:
+            x_dm = pr.DM(self._p)
             if not fresh:
                 self._counts["cold_starts"] += 1
             w0 = np.zeros(pr.nw) if s.initial_guess == "zeros" else self._rollout_guess(x)
@@ -683,11 +695,12 @@ class NMPCController:
 
         fallback = False
         if ok:
-            u = saturate(float(w[pr.u_index[0]]), self.u_max)
+            values = w.nonzeros()  # the plan's values as floats (one conversion, not one per read)
+            u = saturate(values[pr.u_index[0]], self.u_max)
             self._w = w
             self._lam_g = sol[pr.out_lam_g]
             self._lam_x = sol[pr.out_lam_x]
-            self._u_next = float(w[pr.u_index[1]]) if pr.N > 1 else None
+            self._u_next = values[pr.u_index[1]] if pr.N > 1 else None
             self._plan_ok = True
         else:
             self._counts["failures"] += 1
@@ -707,6 +720,7 @@ class NMPCController:
                 self._w = None
                 self._plan_ok = False
         self._t_last = float(t)
+        self._p_dm = x_dm
         dt_wall = time.perf_counter() - t_start
         self._solve_times.append(dt_wall)
         return u, StepInfo(mode="nmpc", solve_time=dt_wall, iterations=iters, status=status, fallback=fallback)
