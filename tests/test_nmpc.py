@@ -125,32 +125,57 @@ def test_warm_start_shift_moves_every_stage_one_sample_forward():
     )
 
 
-def test_a_warm_sample_hands_the_solver_the_new_parameter_and_the_shifted_plan_and_multipliers():
-    """make_step's fused warm start (one call for the parameter and the three shifts) gives the
-    solver exactly what the separate shifts give for the new measurement, to the bit."""
-    c = NMPCController(P, UMAX, DT, FAST)
-    c.make_step(0.0, x0(30))
-    pr = c.problem
-    w_prev, lx_prev, lg_prev = c._w, c._lam_x, c._lam_g
-    x_meas = np.array([0.01, 0.4, -0.2, 0.3])
-    seen = []
+def _solver_inputs(c, steps):
+    """What ``c``'s solver is called with at each of ``steps`` ((t, x) pairs)."""
+    seen, pr = [], c.problem
     call = pr.call
     pr.call = lambda *args: seen.append(args) or call(*args)
     try:
-        c.make_step(DT, x_meas)
+        for t, x in steps:
+            c.make_step(t, x)
     finally:
         del pr.call
-    w0, p, bounds, lam_x0, lam_g0 = seen[0]
-    p_new = c.nlp_parameter(x_meas)
-    assert np.array_equal(np.asarray(p).ravel(), p_new)
-    assert np.array_equal(np.asarray(w0), np.asarray(pr.shift_w(w_prev, p_new)))
-    assert np.array_equal(np.asarray(lam_x0), np.asarray(pr.shift_lam_x(lx_prev)))
-    assert np.array_equal(np.asarray(lam_g0), np.asarray(pr.shift_lam_g(lg_prev)))
-    assert bounds is c.bounds
-    # and the plan's first inputs are read from the solution
-    u, _ = c.make_step(2 * DT, x_meas)
-    X, U = c.predicted_plan()
-    assert u == U[0] and c._u_next == U[1]
+    return seen
+
+
+def test_a_warm_sample_hands_the_solver_the_new_parameter_and_the_shifted_plan_and_multipliers():
+    """make_step's fused warm start (one call for the parameter and the three shifts) gives the
+    solver exactly what the separate shifts give for the new measurement, to the bit; two
+    controllers of one structure (one solver object) with other parameters and sample times,
+    interleaved, each get their own parameter."""
+    other = P.scaled(mass_factor=1.3, length_factor=0.9)
+    a, b = NMPCController(P, UMAX, DT, FAST), NMPCController(other, UMAX, 0.025, FAST)
+    assert a.problem is b.problem
+    for c in (a, b):
+        c.make_step(0.0, x0(30))
+    for k, x_meas in enumerate((np.array([0.01, 0.4, -0.2, 0.3]), np.array([0.02, 0.35, -0.1, 0.2]))):
+        for c, dt in ((a, DT), (b, 0.025)):
+            pr = c.problem
+            w_prev, lx_prev, lg_prev = c._w, c._lam_x, c._lam_g
+            ((w0, p, bounds, lam_x0, lam_g0),) = _solver_inputs(c, [((k + 1) * dt, x_meas)])
+            p_new = c.nlp_parameter(x_meas)
+            assert np.array_equal(np.asarray(p).ravel(), p_new)
+            assert np.array_equal(np.asarray(w0), np.asarray(pr.shift_w(w_prev, p_new)))
+            assert np.array_equal(np.asarray(lam_x0), np.asarray(pr.shift_lam_x(lx_prev)))
+            assert np.array_equal(np.asarray(lam_g0), np.asarray(pr.shift_lam_g(lg_prev)))
+            assert bounds is c.bounds
+            X, U = c.predicted_plan()
+            assert c._u_next == U[1] and type(c._u_next) is float
+
+
+def test_the_applied_input_is_the_plans_first_and_a_python_float():
+    c = NMPCController(P, UMAX, DT, FAST)
+    for k in range(3):
+        u, _ = c.make_step(k * DT, x0(10))
+        X, U = c.predicted_plan()
+        assert u == U[0] and type(u) is float
+
+
+def test_one_interval_horizon_warm_starts_without_a_second_input():
+    c = NMPCController(P, UMAX, DT, replace(FAST, horizon=1))
+    seen = _solver_inputs(c, [(k * DT, x0(5)) for k in range(3)])
+    assert len(seen) == 3 and c._u_next is None and c.statistics()["failures"] == 0
+    assert np.array_equal(np.asarray(seen[2][1]).ravel(), c.nlp_parameter(x0(5)))
 
 
 def test_ipopt_and_sqp_agree_on_the_optimum():

@@ -93,8 +93,8 @@ def test_single_input_placement_is_place_poles_bit_for_bit():
         (np.ones((3, 2)), np.ones((3, 1)), [-1, -2, -3], "A n x n"),
         (np.eye(3), np.ones((3, 1)), [-1, -2], "n poles"),
         (np.eye(1), np.ones((1, 1)), [-1], "n >= 2"),
-        (np.eye(3), np.zeros((3, 1)), [-1, -2, -3], "rank 1"),
-        (np.eye(3), np.ones((3, 1)), [-1, -2, -1], "distinct poles"),
+        (np.eye(3), np.zeros((3, 1)), [-1, -2, -3], "^need B of rank 1 and distinct poles$"),
+        (np.eye(3), np.ones((3, 1)), [-1, -2, -1], "^need B of rank 1 and distinct poles$"),
         (np.eye(3), np.ones((3, 1)), [-1, -2 + 1j, -2 - 1j], "real poles"),
     ],
 )

@@ -117,6 +117,8 @@ class _Transcription:
         assert names_in[:8] == ["x0", "p", "lbx", "ubx", "lbg", "ubg", "lam_x0", "lam_g0"], names_in
         assert (self.solver.size1_in(0), self.solver.size1_in(1)) == (self.nw, PARAMETER_SIZE), source
         self.out_x, self.out_lam_x, self.out_lam_g = (names_out.index(n) for n in ("x", "lam_x", "lam_g"))
+        # dense, so the plan's nonzeros are its entries in order (make_step reads inputs from them)
+        assert self.solver.sparsity_out(self.out_x).is_dense(), source
 
         self._build_shifts()
 
@@ -191,13 +193,14 @@ class _Transcription:
         self.shift_w = ca.Function("shift_w", [w, p], [ca.vertcat(p[0:4], w[perm_w.tolist()][4:])])
         self.shift_lam_x = ca.Function("shift_lam_x", [lx], [lx[perm_w.tolist()]])
         self.shift_lam_g = ca.Function("shift_lam_g", [lg], [lg[perm_g.tolist()]])
-        # The three shifts and the new parameter in one call (what a warm, primal-dual sample
-        # needs): one call from Python instead of three and a conversion of the parameter.
-        x = ca.MX.sym("x", 4)
-        p_new = ca.vertcat(x, p[4:])
+        # The new parameter and the three shifts in one call (what a warm, primal-dual sample
+        # needs): one call from Python instead of three and a conversion of the parameter. Its
+        # inputs: the parameter's constant part p[4:] (a DM each controller keeps), the measured state.
+        x, tail = ca.MX.sym("x", 4), ca.MX.sym("tail", PARAMETER_SIZE - 4)
+        p_new = ca.vertcat(x, tail)
         self.warm_start = ca.Function(
             "warm_start",
-            [p, x, w, lx, lg],
+            [tail, x, w, lx, lg],
             [p_new, self.shift_w(w, p_new), self.shift_lam_x(lx), self.shift_lam_g(lg)],
         )
 
@@ -586,6 +589,7 @@ class NMPCController:
         self.problem = _transcription(self.settings, options)
         self.bounds = self.problem.bounds(self.u_max)
         self._p = nlp_parameter(np.zeros(4), params, self.sample_time, self.settings)
+        self._p_tail = self.problem.DM(self._p[4:])  # its constant part, for the warm start
         self.K = lqr_gain(params, self.settings.fallback_lqr, options)
         self._f_np = lambda x, u: dynamics(x, u, params, 0.0, options)  # noqa: E731
         self.reset()
@@ -594,7 +598,6 @@ class NMPCController:
     def reset(self) -> None:
         """Forget the plan and all counters (start of a new run)."""
         self._w = None  # last primal solution (casadi.DM, as returned by the solver)
-        self._p_dm = None  # the NLP parameter of the last solve (DM; its state is replaced first)
         self._lam_g = None  # its multipliers (DM)
         self._lam_x = None
         self._u_next: float | None = None  # its second input, the shifted-plan fallback
@@ -654,7 +657,7 @@ class NMPCController:
         if fresh and s.warm_start and s.warm_start_dual and self._lam_g is not None:
             # the NLP parameter (as a DM, used by the solve and a fallback's shift), the shifted
             # plan and multipliers, in one call
-            x_dm, w0, lam_x0, lam_g0 = pr.warm_start.call([self._p_dm, x, self._w, self._lam_x, self._lam_g])
+            x_dm, w0, lam_x0, lam_g0 = pr.warm_start.call([self._p_tail, x, self._w, self._lam_x, self._lam_g])
         elif fresh and s.warm_start:
             x_dm = pr.DM(self._p)
             w0 = pr.shift_w(self._w, x_dm)
@@ -720,7 +723,6 @@ class NMPCController:
                 self._w = None
                 self._plan_ok = False
         self._t_last = float(t)
-        self._p_dm = x_dm
         dt_wall = time.perf_counter() - t_start
         self._solve_times.append(dt_wall)
         return u, StepInfo(mode="nmpc", solve_time=dt_wall, iterations=iters, status=status, fallback=fallback)
