@@ -7,7 +7,8 @@ module the job imported, presumably with the cyclic collector examining the heap
 the patched script preamble (``workflow/rules/script_preamble.py``) registers
 ``hybridbalance_job.freeze_at_exit`` before the job's imports, so that, after the ``atexit``
 handlers registered later, it flushes every open file and freezes the heap. For each kind of job
-(:data:`KINDS`: the imports of a simulation job, of a figure job and of a table job) each repeat
+(:data:`KINDS`: the imports of a simulation job, of a figure job (and a figure job's imports and
+drawing) and of a table job) each repeat
 starts the same script twice, once plain and once with the hook, in alternating order, in a fresh
 interpreter each (with ``OPENBLAS_NUM_THREADS=1``, as Snakemake starts a one-thread job), and
 measures from the script's last statement (a timestamp it writes, before any ``atexit`` handler)
@@ -33,13 +34,22 @@ RULES = ROOT / "workflow" / "rules"
 sys.path.insert(0, str(RULES))
 from script_preamble import EXIT  # noqa: E402  (workflow/rules is no package)
 
+DRAW = (
+    "import io\nimport matplotlib.pyplot as plt\nfig, ax = plt.subplots()\nax.plot([0, 1], [0, 1])\n"
+    "ax.set_xlabel(r'$\\theta$ (rad)')\nfor f in ('pdf', 'png'):\n    fig.savefig(io.BytesIO(), format=f)"
+)
+"""A figure job's drawing: a line, a mathtext label (matplotlib's mathtext parser, whose pyparsing
+objects a figure job has alive at exit), saved as PDF and PNG (into memory, no file)."""
+
 KINDS = {
     "simulation": "import hybridbalance.studies.comparison, hybridbalance.controllers.nmpc, casadi",
     "figure": "import hybridbalance.figures.fig1_model",
+    "figure_drawn": "import hybridbalance.figures.fig1_model\n" + DRAW,
     "table": "import hybridbalance.tables.paper",
 }
 """What each kind of job imports, as its script does (``initial_angle_run``, which also loads
-CasADi for an NMPC case; ``fig1_model``; ``render_table``); the script does nothing else."""
+CasADi for an NMPC case; ``fig1_model``; ``render_table``); the script does nothing else, but for
+``figure_drawn``, which also draws (:data:`DRAW`)."""
 
 
 def script(imports: str, stamp: Path, hook: bool) -> str:

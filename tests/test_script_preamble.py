@@ -414,3 +414,32 @@ def test_the_patched_preamble_freezes_the_jobs_exit(tmp_path):
     before, after = (line.split() for line in done.stdout.splitlines())
     assert before == ["False", "0"]  # no name added to the script's globals, nothing frozen yet
     assert after[0] == "False" and int(after[1]) > 0
+
+
+_FORWARD = "import pyparsing\nholder.forward = pyparsing.Forward()\n"
+
+
+def test_pyparsings_forward_does_not_stop_the_freeze_while_its_diagnostic_is_off(tmp_path):
+    """Forward.__del__ only warns, and only with pyparsing's warn_on_assignment_to_Forward on
+    (hybridbalance_job._inert): the freeze goes ahead without it, not with it, and not for a
+    subclass with a __del__ of its own."""
+    answer = _freezes(tmp_path, _FORWARD)
+    assert answer[0] == "True" and int(answer[1]) > 0
+    on = "pyparsing.enable_diag(pyparsing.Diagnostics.warn_on_assignment_to_Forward)\n"
+    assert _freezes(tmp_path, _FORWARD + on) == ["False", "0"]
+    own = "class Mine(pyparsing.Forward):\n    def __del__(self):\n        pass\nholder.mine = Mine()\n"
+    assert _freezes(tmp_path, _FORWARD + own) == ["False", "0"]
+
+
+def test_a_figure_jobs_heap_freezes(tmp_path):
+    """What a figure job has alive at exit (matplotlib after drawing mathtext and saving a PDF and a
+    PNG: pyparsing's Forward objects among it) lets the freeze go ahead."""
+    body = (
+        "import matplotlib\nmatplotlib.use('Agg')\nimport matplotlib.pyplot as plt\n"
+        "fig, ax = plt.subplots()\nax.plot([0, 1], [0, 1])\nax.set_xlabel(r'$\\theta$ (rad)')\n"
+        "fig.savefig('f.pdf')\nfig.savefig('f.png')\n"
+        "import gc as _gc\nfrom pyparsing import Forward\n"
+        "print(any(isinstance(o, Forward) for o in _gc.get_objects()))\n"
+    )
+    answer = _freezes(tmp_path, body)
+    assert answer[0] == "True" and answer[1] == "True" and int(answer[2]) > 0

@@ -103,7 +103,8 @@ def flush_and_freeze() -> bool:
     a flush: an open file that is not one of ``io``'s own classes (a gzip, bz2 or lzma file closes
     its stream; a subclass may do anything), a live object whose class has a ``__del__`` written in
     Python (a temporary file's closer deletes it, a zip file writes its directory, any class of the
-    job's), or a flush that raised (the interpreter then reports it when it frees that file). What
+    job's; :func:`_inert` names the ones known to do nothing), or a flush that raised (the interpreter
+    then reports it when it frees that file). What
     stays out of reach: an object in a cycle alive at exit whose finaliser is C code that writes
     something other than a file's buffer (Python does not promise to run finalisers at exit
     either). Exit status, the other ``atexit`` handlers, threads and the standard streams' flush
@@ -130,8 +131,26 @@ def flush_and_freeze() -> bool:
         else:
             cls = type(obj)
             if cls not in finalises:
-                finalises[cls] = isinstance(getattr(cls, "__del__", None), function)
+                finaliser = getattr(cls, "__del__", None)
+                finalises[cls] = isinstance(finaliser, function) and not _inert(finaliser)
             if finalises[cls]:
                 return False
     gc.freeze()
     return True
+
+
+def _inert(finaliser) -> bool:
+    """Whether a ``__del__`` written in Python is known to do nothing in this process, so that its
+    objects need not stop the freeze. One so far: pyparsing's ``Forward.__del__`` (matplotlib's
+    mathtext parser holds Forward objects, so every figure job that draws text has them alive at
+    exit). It only warns, and only with pyparsing's diagnostic ``warn_on_assignment_to_Forward``
+    on (off unless a program turns it on), about a Forward that was never given an expression;
+    inert while that switch is off. A subclass's own ``__del__`` is another function: not inert."""
+    import sys
+
+    if (finaliser.__module__, finaliser.__qualname__) == ("pyparsing.core", "Forward.__del__"):
+        core = sys.modules.get("pyparsing.core")
+        if core is None or finaliser is not core.Forward.__del__:
+            return False
+        return not core.__diag__.warn_on_assignment_to_Forward
+    return False
