@@ -416,30 +416,77 @@ def test_the_patched_preamble_freezes_the_jobs_exit(tmp_path):
     assert after[0] == "False" and int(after[1]) > 0
 
 
-_FORWARD = "import pyparsing\nholder.forward = pyparsing.Forward()\n"
+_FORWARD = "import pyparsing\nholder.forward = pyparsing.Forward(pyparsing.Word('a'))\n"
+_UNSET = "holder.unset = pyparsing.Forward()\n"  # never given an expression: what the warning is for
+_DIAG_ON = "pyparsing.enable_diag(pyparsing.Diagnostics.warn_on_assignment_to_Forward)\n"
 
 
-def test_pyparsings_forward_does_not_stop_the_freeze_while_its_diagnostic_is_off(tmp_path):
-    """Forward.__del__ only warns, and only with pyparsing's warn_on_assignment_to_Forward on
-    (hybridbalance_job._inert): the freeze goes ahead without it, not with it, and not for a
-    subclass with a __del__ of its own."""
-    answer = _freezes(tmp_path, _FORWARD)
-    assert answer[0] == "True" and int(answer[1]) > 0
-    on = "pyparsing.enable_diag(pyparsing.Diagnostics.warn_on_assignment_to_Forward)\n"
-    assert _freezes(tmp_path, _FORWARD + on) == ["False", "0"]
-    own = "class Mine(pyparsing.Forward):\n    def __del__(self):\n        pass\nholder.mine = Mine()\n"
-    assert _freezes(tmp_path, _FORWARD + own) == ["False", "0"]
+@pytest.mark.parametrize(
+    ("body", "freezes"),
+    [
+        (_FORWARD, True),
+        (_FORWARD + _UNSET, True),  # the diagnostic is off: Forward.__del__ does nothing
+        (_FORWARD + _DIAG_ON, True),  # on, but every Forward has its expression
+        (_FORWARD + _UNSET + _DIAG_ON, False),  # on, and one would warn
+        (_FORWARD + "class Inherits(pyparsing.Forward):\n    pass\nholder.i = Inherits(pyparsing.Word('b'))\n", True),
+        (_FORWARD + "class Own(pyparsing.Forward):\n    def __del__(self):\n        pass\nholder.o = Own()\n", False),
+    ],
+    ids=["forward", "unset-diagnostic-off", "diagnostic-on", "unset-diagnostic-on", "inherits", "own-del"],
+)
+def test_pyparsings_forward_stops_the_freeze_only_where_its_finaliser_would_warn(tmp_path, body, freezes):
+    """Forward.__del__ warns only with pyparsing's warn_on_assignment_to_Forward on and no expression
+    given (hybridbalance_job._inert_forward); a subclass with a __del__ of its own is any class's."""
+    answer = _freezes(tmp_path, body)
+    assert answer[0] == str(freezes) and (int(answer[1]) > 0) == freezes
+
+
+def test_pyparsings_forward_finaliser_is_the_one_read():
+    """A tripwire for a pyparsing upgrade: _inert_forward relies on what Forward.__del__ reads
+    (pyparsing 3.3.3); if these names change, read the new __del__ before keeping the exception."""
+    from pyparsing import Forward
+
+    names = set(Forward.__del__.__code__.co_names)
+    assert {"expr", "__diag__", "warn_on_assignment_to_Forward", "warn_explicit"} <= names
+    assert names <= {
+        "expr",
+        "__diag__",
+        "warn_on_assignment_to_Forward",
+        "Diagnostics",
+        "suppress_warnings_",
+        "warnings",
+        "warn_explicit",
+        "UserWarning",
+        "caller_frame",
+        "filename",
+        "lineno",
+    }
+
+
+@pytest.mark.parametrize(
+    "finaliser",
+    [
+        "    @classmethod\n    def __del__(cls):\n        open('finalised.txt', 'w').write('ran')\n",
+        "    __del__ = staticmethod(lambda: open('finalised.txt', 'w').write('ran'))\n",
+    ],
+    ids=["classmethod", "staticmethod"],
+)
+def test_a_finaliser_that_is_no_plain_function_stops_the_freeze(tmp_path, finaliser):
+    body = f"class Last:\n{finaliser}holder.last = Last()\n"
+    assert _freezes(tmp_path, body) == ["False", "0"]
 
 
 def test_a_figure_jobs_heap_freezes(tmp_path):
     """What a figure job has alive at exit (matplotlib after drawing mathtext and saving a PDF and a
-    PNG: pyparsing's Forward objects among it) lets the freeze go ahead."""
+    PNG: pyparsing's Forward objects among it) lets the freeze go ahead, also with pyparsing's
+    diagnostics on (as its import turns them on with PYPARSINGENABLEALLWARNINGS, -W error, -X dev)."""
     body = (
+        "import os\nos.environ['PYPARSINGENABLEALLWARNINGS'] = '1'\n"
         "import matplotlib\nmatplotlib.use('Agg')\nimport matplotlib.pyplot as plt\n"
         "fig, ax = plt.subplots()\nax.plot([0, 1], [0, 1])\nax.set_xlabel(r'$\\theta$ (rad)')\n"
         "fig.savefig('f.pdf')\nfig.savefig('f.png')\n"
-        "import gc as _gc\nfrom pyparsing import Forward\n"
+        "import gc as _gc\nimport pyparsing.core\nfrom pyparsing import Forward\n"
+        "print(pyparsing.core.__diag__.warn_on_assignment_to_Forward)\n"
         "print(any(isinstance(o, Forward) for o in _gc.get_objects()))\n"
     )
     answer = _freezes(tmp_path, body)
-    assert answer[0] == "True" and answer[1] == "True" and int(answer[2]) > 0
+    assert answer[:3] == ["True", "True", "True"] and int(answer[3]) > 0

@@ -16,6 +16,9 @@ times shorter (the README's "A job's exit" has the runs). Every job's slot waits
 
 from __future__ import annotations
 
+import sys
+import types
+
 __all__ = ["Names", "Job", "freeze_at_exit"]
 
 
@@ -103,9 +106,9 @@ def flush_and_freeze() -> bool:
     a flush: an open file that is not one of ``io``'s own classes (a gzip, bz2 or lzma file closes
     its stream; a subclass may do anything), a live object whose class has a ``__del__`` written in
     Python (a temporary file's closer deletes it, a zip file writes its directory, any class of the
-    job's; :func:`_inert` names the ones known to do nothing), or a flush that raised (the interpreter
-    then reports it when it frees that file). What
-    stays out of reach: an object in a cycle alive at exit whose finaliser is C code that writes
+    job's; pyparsing's ``Forward`` is the one known to do nothing here, :func:`_inert_forward`),
+    or a flush that raised (the interpreter then reports it when it frees that file). What stays
+    out of reach: an object in a cycle alive at exit whose finaliser is C code that writes
     something other than a file's buffer (Python does not promise to run finalisers at exit
     either). Exit status, the other ``atexit`` handlers, threads and the standard streams' flush
     are the interpreter's as before."""
@@ -113,8 +116,7 @@ def flush_and_freeze() -> bool:
     import gc
 
     plain = tuple(getattr(_io, name) for name in _PLAIN_FILES)
-    function = type(freeze_at_exit)
-    finalises: dict[type, bool] = {}  # per class: has a __del__ written in Python
+    finalises: dict[type, str] = {}  # per class: its finaliser (_finaliser)
     for obj in gc.get_objects():
         if isinstance(obj, _io._IOBase):
             try:
@@ -131,26 +133,47 @@ def flush_and_freeze() -> bool:
         else:
             cls = type(obj)
             if cls not in finalises:
-                finaliser = getattr(cls, "__del__", None)
-                finalises[cls] = isinstance(finaliser, function) and not _inert(finaliser)
-            if finalises[cls]:
+                finalises[cls] = _finaliser(cls)
+            kind = finalises[cls]
+            if kind == "python" or (kind == "forward" and not _inert_forward(obj)):
                 return False
     gc.freeze()
     return True
 
 
-def _inert(finaliser) -> bool:
-    """Whether a ``__del__`` written in Python is known to do nothing in this process, so that its
-    objects need not stop the freeze. One so far: pyparsing's ``Forward.__del__`` (matplotlib's
-    mathtext parser holds Forward objects, so every figure job that draws text has them alive at
-    exit). It only warns, and only with pyparsing's diagnostic ``warn_on_assignment_to_Forward``
-    on (off unless a program turns it on), about a Forward that was never given an expression;
-    inert while that switch is off. A subclass's own ``__del__`` is another function: not inert."""
-    import sys
+_C_LEVEL = (
+    types.WrapperDescriptorType,
+    types.MethodWrapperType,
+    types.BuiltinFunctionType,
+    types.MethodDescriptorType,
+)
+"""What a ``__del__`` of C code looks like from Python (a type's finaliser slot)."""
 
-    if (finaliser.__module__, finaliser.__qualname__) == ("pyparsing.core", "Forward.__del__"):
-        core = sys.modules.get("pyparsing.core")
-        if core is None or finaliser is not core.Forward.__del__:
-            return False
-        return not core.__diag__.warn_on_assignment_to_Forward
-    return False
+
+def _finaliser(cls) -> str:
+    """``cls``'s finaliser: 'none' (no ``__del__``, or one of C code), 'forward' (pyparsing's
+    ``Forward.__del__``, :func:`_inert_forward` decides per object), or 'python' (any other
+    ``__del__``: a function, a classmethod, a callable object)."""
+    finaliser = getattr(cls, "__del__", None)
+    if finaliser is None or isinstance(finaliser, _C_LEVEL):
+        return "none"
+    core = sys.modules.get("pyparsing.core")
+    forward = getattr(getattr(core, "Forward", None), "__del__", None)
+    return "forward" if forward is not None and finaliser is forward else "python"
+
+
+def _inert_forward(obj) -> bool:
+    """Whether pyparsing's ``Forward.__del__`` does nothing for ``obj``: it warns only when
+    pyparsing's diagnostic ``warn_on_assignment_to_Forward`` is on and the Forward was never given an
+    expression (``expr`` None). matplotlib's mathtext parser holds Forward objects, every one with
+    its expression, so every figure job that draws text has them alive at exit. The switch is off
+    unless a program turns it on, or pyparsing's import turns every diagnostic on (a ``-W`` option
+    or ``PYTHONWARNINGS`` entry without a module, such as ``-W error`` or ``-X dev``, or
+    ``PYPARSINGENABLEALLWARNINGS``). A pyparsing without these names: not inert (the freeze is
+    refused). A subclass that inherits the method is the same case; one with its own ``__del__``
+    is 'python' (:func:`_finaliser`)."""
+    core = sys.modules.get("pyparsing.core")
+    on = getattr(getattr(core, "__diag__", None), "warn_on_assignment_to_Forward", None)
+    if on is None:
+        return False
+    return not on or getattr(obj, "expr", None) is not None
