@@ -490,3 +490,20 @@ def test_a_figure_jobs_heap_freezes(tmp_path):
     )
     answer = _freezes(tmp_path, body)
     assert answer[:3] == ["True", "True", "True"] and int(answer[3]) > 0
+
+
+def test_a_daemon_thread_alive_at_exit_leaves_the_exit_to_the_interpreter(tmp_path):
+    """A daemon thread may hold a file's lock at exit, which the flush would wait for: nothing is
+    frozen while one runs; a thread that has ended does not count."""
+    body = "import threading, time\nthreading.Thread(target=time.sleep, args=(30,), daemon=True).start()\n"
+    assert _freezes(tmp_path, body) == ["False", "0"]
+    ended = "import threading\nt = threading.Thread(target=len, args=((),))\nt.start()\nt.join()\n"
+    answer = _freezes(tmp_path, ended)
+    assert answer[0] == "True" and int(answer[1]) > 0
+
+
+def test_a_jobs_exit_with_a_daemon_thread_keeps_the_files_data_and_does_not_wait(tmp_path):
+    body = "import threading, time\nthreading.Thread(target=time.sleep, args=(30,), daemon=True).start()\n"
+    done, cycle, plain = _exit_script(tmp_path, _HOOK, body)
+    assert done.returncode == 0, done.stderr
+    assert (cycle, plain) == ("in a cycle", "plain|bytes in a cycle")

@@ -107,7 +107,8 @@ def flush_and_freeze() -> bool:
     its stream; a subclass may do anything), a live object whose class has a ``__del__`` written in
     Python (a temporary file's closer deletes it, a zip file writes its directory, any class of the
     job's; pyparsing's ``Forward`` is the one known to do nothing here, :func:`_inert_forward`),
-    or a flush that raised (the interpreter then reports it when it frees that file). What stays
+    or a flush that raised (the interpreter then reports it when it frees that file); nor while a
+    daemon thread still runs (it may hold a file's lock, which a flush here would wait for). What stays
     out of reach: an object in a cycle alive at exit whose finaliser is C code that writes
     something other than a file's buffer (Python does not promise to run finalisers at exit
     either). Exit status, the other ``atexit`` handlers, threads and the standard streams' flush
@@ -115,6 +116,11 @@ def flush_and_freeze() -> bool:
     import _io
     import gc
 
+    threading = sys.modules.get("threading")
+    if threading is not None and any(t is not threading.main_thread() for t in threading.enumerate()):
+        # a daemon thread still runs (the interpreter joined the others before the atexit
+        # handlers): it may hold a file's lock, and a flush here would wait for it
+        return False
     plain = tuple(getattr(_io, name) for name in _PLAIN_FILES)
     finalises: dict[type, str] = {}  # per class: its finaliser (_finaliser)
     for obj in gc.get_objects():
