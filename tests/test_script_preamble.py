@@ -507,3 +507,22 @@ def test_a_jobs_exit_with_a_daemon_thread_keeps_the_files_data_and_does_not_wait
     done, cycle, plain = _exit_script(tmp_path, _HOOK, body)
     assert done.returncode == 0, done.stderr
     assert (cycle, plain) == ("in a cycle", "plain|bytes in a cycle")
+
+
+def test_the_job_module_imports_nothing_a_bare_interpreter_has_not_loaded():
+    """hybridbalance_job is imported at every job's start: it adds no module (its C-level
+    finaliser types are types' own, spelt without importing types)."""
+    import types
+
+    import hybridbalance_job
+
+    assert hybridbalance_job._C_LEVEL == (
+        types.WrapperDescriptorType,
+        types.MethodWrapperType,
+        types.BuiltinFunctionType,
+        types.MethodDescriptorType,
+    )
+    code = f"import sys\nbefore = set(sys.modules)\nsys.path.insert(0, {_RULES!r})\nimport hybridbalance_job\n"
+    code += "print(sorted(set(sys.modules) - before - {'hybridbalance_job', '__future__'}))"
+    done = subprocess.run([sys.executable, "-S", "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0 and done.stdout.strip() == "[]", done.stdout + done.stderr

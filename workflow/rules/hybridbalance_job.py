@@ -5,8 +5,8 @@ A script job finds its files and values in a global ``snakemake``. Snakemake's o
 holds the same values in plain Python: :class:`Names` for the named lists (``input``, ``output``,
 ``log``, ``params``, ``wildcards``, ``resources``), with Snakemake's access rules (by position, by
 name as attribute or key, a name given a list as a list), and the scalars as they are. It imports
-nothing, so a job pays only for its own imports. (The module's name is long so that no script's
-own module shadows it on the job's path.)
+nothing but ``sys`` (always loaded), so a job pays only for its own imports. (The module's name is
+long so that no script's own module shadows it on the job's path.)
 
 The preamble also calls :func:`freeze_at_exit`: a job's interpreter, at exit, tears down every
 module it imported, presumably with its cyclic garbage collector examining the heap again on the
@@ -17,7 +17,6 @@ times shorter (the README's "A job's exit" has the runs). Every job's slot waits
 from __future__ import annotations
 
 import sys
-import types
 
 __all__ = ["Names", "Job", "freeze_at_exit"]
 
@@ -147,13 +146,10 @@ def flush_and_freeze() -> bool:
     return True
 
 
-_C_LEVEL = (
-    types.WrapperDescriptorType,
-    types.MethodWrapperType,
-    types.BuiltinFunctionType,
-    types.MethodDescriptorType,
-)
-"""What a ``__del__`` of C code looks like from Python (a type's finaliser slot)."""
+_C_LEVEL = (type(object.__init__), type(object().__init__), type(len), type(str.join))
+"""What a ``__del__`` of C code looks like from Python (a type's finaliser slot): ``types``'
+WrapperDescriptorType, MethodWrapperType, BuiltinFunctionType and MethodDescriptorType, spelt as
+``types`` spells them, so that a job does not import ``types`` for them."""
 
 
 def _finaliser(cls) -> str:
