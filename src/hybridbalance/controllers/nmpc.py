@@ -654,18 +654,19 @@ class NMPCController:
         self._p[0:4] = x
         fresh = self._is_fresh(t) and self._w is not None
         lam_x0 = lam_g0 = 0.0
-        if fresh and s.warm_start and s.warm_start_dual and self._lam_g is not None:
+        warm = fresh and s.warm_start
+        if warm and s.warm_start_dual and self._lam_g is not None:
             # the NLP parameter (as a DM, used by the solve and a fallback's shift), the shifted
             # plan and multipliers, in one call
             x_dm, w0, lam_x0, lam_g0 = pr.warm_start.call([self._p_tail, x, self._w, self._lam_x, self._lam_g])
-        elif fresh and s.warm_start:
-            x_dm = pr.DM(self._p)
-            w0 = pr.shift_w(self._w, x_dm)
         else:
             x_dm = pr.DM(self._p)
-            if not fresh:
-                self._counts["cold_starts"] += 1
-            w0 = np.zeros(pr.nw) if s.initial_guess == "zeros" else self._rollout_guess(x)
+            if warm:
+                w0 = pr.shift_w(self._w, x_dm)
+            else:
+                if not fresh:
+                    self._counts["cold_starts"] += 1
+                w0 = np.zeros(pr.nw) if s.initial_guess == "zeros" else self._rollout_guess(x)
         # the previous plan's next input, available only if that plan is fresh and converged
         plan_u = self._u_next if (fresh and self._plan_ok) else None
 
